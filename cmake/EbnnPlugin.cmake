@@ -1,0 +1,49 @@
+# ebnn_add_plugin(NAME <name> SOURCES <src>... [SCHEMA <file.json>] [NO_INSTALL])
+#
+# Builds the plugin library ebnn-<name>.so with the flags every plugin needs:
+# hidden visibility (only ebnn_plugin_entry is exported), position-independent
+# code, linked to ebnn::core. SCHEMA embeds the JSON Schema file as the string
+# constant `ebnn_plugin_schema::text` in the generated header
+# <ebnn_plugin_schema.hpp>, so the exported schema and the shipped file can
+# never differ.
+function(ebnn_add_plugin)
+  cmake_parse_arguments(ARG "NO_INSTALL" "NAME;SCHEMA" "SOURCES" ${ARGN})
+  if(NOT ARG_NAME OR NOT ARG_SOURCES)
+    message(FATAL_ERROR "ebnn_add_plugin: NAME and SOURCES are required")
+  endif()
+  set(target "ebnn-${ARG_NAME}")
+  add_library(${target} MODULE ${ARG_SOURCES})
+  if(NOT DEFINED EBNN_PLUGIN_OUTPUT_DIR)
+    set(EBNN_PLUGIN_OUTPUT_DIR "${CMAKE_BINARY_DIR}/plugins")
+  endif()
+  set_target_properties(${target} PROPERTIES
+    PREFIX ""
+    OUTPUT_NAME "ebnn-${ARG_NAME}"
+    LIBRARY_OUTPUT_DIRECTORY "${EBNN_PLUGIN_OUTPUT_DIR}"
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON
+    POSITION_INDEPENDENT_CODE ON)
+  target_compile_features(${target} PRIVATE cxx_std_20)
+  target_link_libraries(${target} PRIVATE ebnn::core)
+  target_link_options(${target} PRIVATE "-Wl,--no-undefined")
+  if(ARG_SCHEMA)
+    get_filename_component(schema_path "${ARG_SCHEMA}" ABSOLUTE)
+    file(READ "${schema_path}" EBNN_SCHEMA_TEXT)
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${schema_path}")
+    set(gen_dir "${CMAKE_CURRENT_BINARY_DIR}/${target}-generated")
+    file(CONFIGURE OUTPUT "${gen_dir}/ebnn_plugin_schema.hpp" CONTENT
+"#pragma once
+// Generated from ${schema_path} by ebnn_add_plugin; do not edit.
+namespace ebnn_plugin_schema {
+inline constexpr const char* text = R\"ebnn_schema(${EBNN_SCHEMA_TEXT})ebnn_schema\";
+}
+" @ONLY)
+    target_include_directories(${target} PRIVATE "${gen_dir}")
+  endif()
+  if(NOT ARG_NO_INSTALL)
+    if(NOT DEFINED EBNN_INSTALL_PLUGIN_DIR)
+      set(EBNN_INSTALL_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/ebnn/plugins")
+    endif()
+    install(TARGETS ${target} LIBRARY DESTINATION "${EBNN_INSTALL_PLUGIN_DIR}")
+  endif()
+endfunction()

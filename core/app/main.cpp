@@ -1,0 +1,63 @@
+// ebnn: the command-line host. Subcommands live one per file in this folder.
+#include <algorithm>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "command.hpp"
+#include "ebnn/error.hpp"
+#include "ebnn/plugin.hpp"
+#include "ebnn/version.hpp"
+
+namespace ebnn::app {
+
+std::vector<RegisteredCommand>& registered_commands() {
+    static std::vector<RegisteredCommand> commands;
+    return commands;
+}
+
+CommandRegistration::CommandRegistration(std::string name, CommandSetup setup) {
+    registered_commands().push_back({std::move(name), std::move(setup)});
+}
+
+}  // namespace ebnn::app
+
+int main(int argc, char** argv) {
+    using namespace ebnn::app;
+    CLI::App app{"ebnn - explanation-based neural network learning"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", fmt::format("ebnn {} (plugin API {})", ebnn::kVersion,
+                                                  ebnn::kPluginApiVersion));
+    GlobalOptions global;
+    app.add_option("--plugin-path", global.plugin_path,
+                   "Extra folder to search for plugins (before $EBNN_PLUGIN_PATH); repeatable")
+        ->type_name("DIR");
+
+    auto& commands = registered_commands();
+    std::sort(commands.begin(), commands.end(), [](auto& a, auto& b) { return a.name < b.name; });
+    std::vector<std::pair<CLI::App*, std::function<int()>>> runners;
+    for (auto& command : commands) {
+        const auto before = app.get_subcommands({}).size();
+        auto run = command.setup(app, global);
+        auto subs = app.get_subcommands({});
+        if (subs.size() != before + 1) continue;
+        runners.emplace_back(subs.back(), std::move(run));
+    }
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    try {
+        for (auto& [sub, run] : runners)
+            if (sub->parsed()) return run();
+    } catch (const ebnn::Error& e) {
+        std::cerr << "ebnn: error: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "ebnn: internal error: " << e.what() << "\n";
+        return 3;
+    }
+    return 0;
+}

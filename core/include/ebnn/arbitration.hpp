@@ -1,0 +1,56 @@
+#pragma once
+// Arbitration: how much to trust the slopes of one explanation.
+// alpha weighs the slope term of the fit for one example (paper Eq. 1).
+#include <memory>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace ebnn {
+
+class ArbitrationPolicy {
+public:
+    virtual ~ArbitrationPolicy() = default;
+    /// Slope weight for an example whose explanation erred by `delta` (>= 0).
+    virtual double alpha(double delta) const = 0;
+    /// Human-readable, e.g. "LOB*(delta_max=0.5)".
+    virtual std::string describe() const = 0;
+};
+
+/// LOB*: alpha = max(0, 1 - delta/delta_max)  (paper Eq. 1).
+class LobStar final : public ArbitrationPolicy {
+public:
+    explicit LobStar(double delta_max);
+    double alpha(double delta) const override;
+    std::string describe() const override;
+    double delta_max() const { return delta_max_; }
+
+private:
+    double delta_max_;
+};
+
+/// The same alpha for every example, whatever its error (paper Fig. 17).
+class StaticAlpha final : public ArbitrationPolicy {
+public:
+    explicit StaticAlpha(double alpha);
+    double alpha(double delta) const override;
+    std::string describe() const override;
+
+private:
+    double alpha_;
+};
+
+/// alpha = 0: slopes are ignored; plain inductive learning.
+class PureInduction final : public ArbitrationPolicy {
+public:
+    double alpha(double delta) const override;
+    std::string describe() const override;
+};
+
+/// From a config block: {"policy": "lob*", "delta_max": 0.5},
+/// {"policy": "static", "alpha": 1.0} or {"policy": "induction"}.
+/// Throws ConfigError naming `context`.
+std::unique_ptr<ArbitrationPolicy> make_arbitration(const nlohmann::json& config,
+                                                    const std::string& context = "arbitration");
+
+}  // namespace ebnn

@@ -1,0 +1,27 @@
+#pragma once
+// Explanation chains: compositions of differentiable models whose values and
+// derivatives follow by the chain rule (paper Eqs. 6-7). Derivatives are
+// computed as vector-Jacobian products stage by stage, never by forming the
+// Jacobian of an inner stage.
+//
+//   cup example:  is_cup(x) = f3(f1(x), f2(x))
+//       = sequence({parallel({f1, f2}), f3})
+#include <memory>
+#include <vector>
+
+#include "ebnn/model.hpp"
+
+namespace ebnn {
+
+using ModelPtr = std::shared_ptr<const DifferentiableModel>;
+
+/// stages[k+1](stages[k](...stages[0](x))). Throws DimensionError on a misfit.
+ModelPtr sequence(std::vector<ModelPtr> stages);
+
+/// Every branch sees the same input; their outputs are concatenated in order.
+ModelPtr parallel(std::vector<ModelPtr> branches);
+
+/// Picks input components x[indices[0]], x[indices[1]], ... (a linear map).
+ModelPtr select_inputs(Index input_dim, std::vector<Index> indices);
+
+}  // namespace ebnn

@@ -1,0 +1,35 @@
+#pragma once
+// Environments, Gymnasium-style: reset(seed) -> observation; step(action) ->
+// observation, reward, terminated, truncated, info.
+#include <cstdint>
+
+#include <nlohmann/json.hpp>
+
+#include "ebnn/types.hpp"
+
+namespace ebnn {
+
+/// Free-form diagnostics for a step, e.g. {"pose": [x, y, heading]}.
+using Info = nlohmann::json;
+
+struct StepResult {
+    Vector observation;
+    double reward = 0.0;
+    bool terminated = false;  ///< the episode reached a terminal state (goal, crash)
+    bool truncated = false;   ///< the episode was cut (step cap); bootstrap, don't treat as terminal
+    Info info;
+};
+
+class Environment {
+public:
+    virtual ~Environment() = default;
+    virtual Index observation_dim() const = 0;
+    virtual int action_count() const = 0;
+    /// Start an episode. The same seed gives the same start.
+    virtual Vector reset(std::uint64_t seed) = 0;
+    /// Info about the state reset() produced (e.g. the start pose).
+    virtual Info reset_info() const { return Info::object(); }
+    virtual StepResult step(int action) = 0;
+};
+
+}  // namespace ebnn

@@ -1,0 +1,48 @@
+#pragma once
+// A differentiable model: values and input derivatives.
+//
+// Contract for implementers:
+//  * every const method is safe to call from several threads at once;
+//  * outputs are written into caller-sized buffers (no hidden allocation on
+//    the hot path);
+//  * vjp(x, v) = v^T * J(x), where J(x) is the output_dim x input_dim Jacobian.
+#include "ebnn/types.hpp"
+
+namespace ebnn {
+
+class DifferentiableModel {
+public:
+    virtual ~DifferentiableModel() = default;
+
+    virtual Index input_dim() const = 0;
+    virtual Index output_dim() const = 0;
+
+    /// Y (output_dim x n) = f(X) for X (input_dim x n).
+    virtual void predict_batch(ConstMatrixRef X, MatrixRef Y) const = 0;
+
+    /// out (input_dim) = J(x)^T v for v (output_dim).
+    virtual void vjp(ConstVectorRef x, ConstVectorRef v, VectorRef out) const = 0;
+
+    /// y = f(x) and out = J(x)^T v in one pass. Override when the forward
+    /// pass can be shared (chains call this on every stage).
+    virtual void predict_and_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef y,
+                                 VectorRef out) const;
+
+    /// J (output_dim x input_dim). Default: one VJP per output row.
+    virtual void jacobian(ConstVectorRef x, MatrixRef J) const;
+
+    /// y = f(x). Default: a batch of one.
+    virtual void predict_one(ConstVectorRef x, VectorRef y) const;
+
+    // Allocating conveniences for tests, tools and tutorials.
+    Vector predict(ConstVectorRef x) const;
+    Matrix predict(ConstMatrixRef X) const;
+    Vector vjp(ConstVectorRef x, ConstVectorRef v) const;
+    Matrix jacobian(ConstVectorRef x) const;
+
+protected:
+    /// Throws DimensionError when x or v do not fit this model.
+    void check_input(ConstVectorRef x) const;
+};
+
+}  // namespace ebnn

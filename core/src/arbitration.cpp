@@ -1,0 +1,58 @@
+#include "ebnn/arbitration.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "ebnn/error.hpp"
+
+namespace ebnn {
+
+LobStar::LobStar(double delta_max) : delta_max_(delta_max) {
+    if (!(delta_max > 0.0) || !std::isfinite(delta_max))
+        throw ConfigError(fmt::format("LOB*: delta_max must be a positive number, got {}", delta_max));
+}
+
+double LobStar::alpha(double delta) const { return std::max(0.0, 1.0 - delta / delta_max_); }
+
+std::string LobStar::describe() const { return fmt::format("LOB*(delta_max={:g})", delta_max_); }
+
+StaticAlpha::StaticAlpha(double alpha) : alpha_(alpha) {
+    if (!(alpha >= 0.0) || !std::isfinite(alpha))
+        throw ConfigError(fmt::format("static alpha must be a non-negative number, got {}", alpha));
+}
+
+double StaticAlpha::alpha(double) const { return alpha_; }
+
+std::string StaticAlpha::describe() const { return fmt::format("static(alpha={:g})", alpha_); }
+
+double PureInduction::alpha(double) const { return 0.0; }
+
+std::string PureInduction::describe() const { return "induction(alpha=0)"; }
+
+std::unique_ptr<ArbitrationPolicy> make_arbitration(const nlohmann::json& config,
+                                                    const std::string& context) {
+    auto number = [&](const char* key) {
+        if (!config.contains(key) || !config[key].is_number())
+            throw ConfigError(fmt::format("{}: at /{}: expected a number", context, key));
+        return config[key].get<double>();
+    };
+    if (!config.is_object() || !config.contains("policy") || !config["policy"].is_string())
+        throw ConfigError(context + ": at /policy: expected one of \"lob*\", \"static\", \"induction\"");
+    const auto policy = config["policy"].get<std::string>();
+    try {
+        if (policy == "lob*") return std::make_unique<LobStar>(number("delta_max"));
+        if (policy == "static") return std::make_unique<StaticAlpha>(number("alpha"));
+        if (policy == "induction") return std::make_unique<PureInduction>();
+    } catch (const ConfigError& e) {
+        if (std::string_view(e.what()).starts_with(context)) throw;
+        throw ConfigError(context + ": " + e.what());
+    }
+    throw ConfigError(fmt::format("{}: at /policy: expected one of \"lob*\", \"static\", "
+                                  "\"induction\", got \"{}\"",
+                                  context, policy));
+}
+
+}  // namespace ebnn

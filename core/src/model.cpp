@@ -1,0 +1,69 @@
+#include "ebnn/model.hpp"
+
+#include <string>
+
+#include "ebnn/error.hpp"
+
+namespace ebnn {
+
+void DifferentiableModel::check_input(ConstVectorRef x) const {
+    if (x.size() != input_dim())
+        throw DimensionError("model expects an input of size " + std::to_string(input_dim()) +
+                             ", got " + std::to_string(x.size()));
+}
+
+void DifferentiableModel::predict_one(ConstVectorRef x, VectorRef y) const {
+    predict_batch(x, y);  // a Vector is an n = 1 matrix
+}
+
+void DifferentiableModel::predict_and_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef y,
+                                          VectorRef out) const {
+    predict_one(x, y);
+    vjp(x, v, out);
+}
+
+void DifferentiableModel::jacobian(ConstVectorRef x, MatrixRef J) const {
+    Vector unit = Vector::Zero(output_dim());
+    Vector row(input_dim());
+    for (Index k = 0; k < output_dim(); ++k) {
+        unit[k] = 1.0;
+        vjp(x, unit, row);
+        J.row(k) = row.transpose();
+        unit[k] = 0.0;
+    }
+}
+
+Vector DifferentiableModel::predict(ConstVectorRef x) const {
+    check_input(x);
+    Vector y(output_dim());
+    predict_one(x, y);
+    return y;
+}
+
+Matrix DifferentiableModel::predict(ConstMatrixRef X) const {
+    if (X.rows() != input_dim())
+        throw DimensionError("model expects inputs with " + std::to_string(input_dim()) +
+                             " rows, got " + std::to_string(X.rows()));
+    Matrix Y(output_dim(), X.cols());
+    predict_batch(X, Y);
+    return Y;
+}
+
+Vector DifferentiableModel::vjp(ConstVectorRef x, ConstVectorRef v) const {
+    check_input(x);
+    if (v.size() != output_dim())
+        throw DimensionError("vjp expects a cotangent of size " + std::to_string(output_dim()) +
+                             ", got " + std::to_string(v.size()));
+    Vector out(input_dim());
+    vjp(x, v, out);
+    return out;
+}
+
+Matrix DifferentiableModel::jacobian(ConstVectorRef x) const {
+    check_input(x);
+    Matrix J(output_dim(), input_dim());
+    jacobian(x, J);
+    return J;
+}
+
+}  // namespace ebnn

@@ -1,0 +1,17 @@
+#pragma once
+// Where the installed plugins and schemas are, found relative to the core
+// library itself so that an install prefix can be moved.
+#include <filesystem>
+
+namespace ebnn::detail {
+
+/// The folder holding libebnn_core.so (the build tree's or the install's).
+std::filesystem::path core_library_dir();
+
+/// <libdir>/ebnn/plugins of an install.
+std::filesystem::path installed_plugin_dir();
+
+/// <datadir>/ebnn/schemas of an install.
+std::filesystem::path installed_schema_dir();
+
+}  // namespace ebnn::detail

@@ -1,0 +1,23 @@
+# Catch2 v2 tests, one executable per area (subfolder), registered with CTest
+# test case by test case.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(ebnn_test_main OBJECT main.cpp)
+target_link_libraries(ebnn_test_main PUBLIC Catch2::Catch2)
+
+# ebnn_add_test(NAME <name> SOURCES <src>... [LIBS <lib>...])
+function(ebnn_add_test)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ebnn_test_main ebnn::core Catch2::Catch2 ${ARG_LIBS})
+  target_include_directories(${ARG_NAME} PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")
+  target_compile_definitions(${ARG_NAME} PRIVATE
+    EBNN_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins"
+    EBNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    EBNN_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  catch_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}: "
+    PROPERTIES ENVIRONMENT "EBNN_PLUGIN_PATH=;EBNN_SCHEMA_DIR=${PROJECT_SOURCE_DIR}/schemas")
+endfunction()
+
+ebnn_add_subdirectories()
