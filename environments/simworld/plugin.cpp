@@ -1,0 +1,19 @@
+// Plugin entry of the simworld environment.
+#include <memory>
+
+#include <ebnn_plugin_schema.hpp>
+
+#include "ebnn/plugin.hpp"
+#include "simworld.hpp"
+
+namespace {
+
+std::unique_ptr<ebnn::Environment> create(const nlohmann::json& params) {
+    return std::make_unique<ebnn::simworld::SimWorld>(ebnn::simworld::Params::from_json(params));
+}
+
+}  // namespace
+
+EBNN_ENVIRONMENT_PLUGIN("simworld", "1.0.0",
+                        "Simulated robot world (Thrun 1995, Fig. 12): reach a goal around an obstacle",
+                        ebnn_plugin_schema::text, create)
