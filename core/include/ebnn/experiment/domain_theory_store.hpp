@@ -1,0 +1,91 @@
+#pragma once
+// Trained domain theories on disk: a folder with manifest.json (environment,
+// dimensions, training settings, seed, test RMS) and one model file per
+// action (ebnn::save_model_file). A cache keyed by the resolved settings lets
+// a sweep train every domain theory once, even across threads and configs.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "ebnn/rl/action_models.hpp"
+
+namespace ebnn {
+class PluginRegistry;
+}
+
+namespace ebnn::experiment {
+
+inline constexpr int kDomainTheoryFormat = 1;
+
+/// Everything a trained domain theory depends on.
+struct DomainTheorySettings {
+    std::string env_plugin;
+    nlohmann::json env_params;  ///< resolved
+    std::string plugin;         ///< approximator of the action models
+    nlohmann::json params;      ///< resolved
+    int examples_per_action = 1000;
+    int test_examples_per_action = 2000;
+    int walk_length = 20;
+    double payoff_scale = 100.0;
+    std::uint64_t seed = 0;  ///< the run's "domain_theory" stream
+
+    nlohmann::json to_json() const;
+    /// Hex digest of to_json(): the cache key.
+    std::string key() const;
+};
+
+struct DomainTheory {
+    std::shared_ptr<const rl::ActionModels> models;
+    nlohmann::json manifest;
+    double test_rms = 0.0;
+    std::filesystem::path dir;
+    bool trained_now = false;  ///< false: loaded from disk
+};
+
+/// Sample, train, measure and save into `dir` (atomically per file).
+DomainTheory train_domain_theory(const DomainTheorySettings& settings, PluginRegistry& registry,
+                                 const std::filesystem::path& dir);
+
+/// What a domain theory must fit to be used.
+struct DomainTheoryExpectation {
+    std::string env_plugin;
+    nlohmann::json env_params;
+    long long observation_dim = 0;
+    int action_count = 0;
+};
+
+/// Read manifest.json of `dir` and check it (ConfigError naming `context`
+/// for a missing or malformed manifest or another environment,
+/// DimensionError for other dimensions). Does not load the models.
+nlohmann::json read_domain_theory_manifest(const std::filesystem::path& dir,
+                                           const DomainTheoryExpectation& expected, const std::string& context);
+
+/// Check and load a saved domain theory.
+DomainTheory load_domain_theory(const std::filesystem::path& dir, PluginRegistry& registry,
+                                const DomainTheoryExpectation& expected, const std::string& context);
+
+/// Train-once cache: get() returns the domain theory for `settings`, loading
+/// it from `root/<key>` if it was saved before, training it otherwise.
+/// Thread-safe; concurrent requests for one key train it once.
+class DomainTheoryCache {
+public:
+    DomainTheoryCache(std::filesystem::path root, PluginRegistry& registry);
+    DomainTheory get(const DomainTheorySettings& settings);
+
+private:
+    struct Entry {
+        std::mutex mutex;
+        std::shared_ptr<DomainTheory> value;
+    };
+    std::filesystem::path root_;
+    PluginRegistry& registry_;
+    std::mutex mutex_;
+    std::map<std::string, std::shared_ptr<Entry>> entries_;
+};
+
+}  // namespace ebnn::experiment

@@ -1,0 +1,26 @@
+#pragma once
+// One recorded episode: the observations s_0..s_T, the actions a_0..a_{T-1}
+// and the pay-offs r_0..r_{T-1} that followed them, and how it ended.
+#include <vector>
+
+#include "ebnn/types.hpp"
+
+namespace ebnn::rl {
+
+struct Episode {
+    Matrix states;              ///< obs_dim x (T+1); column t is s_t
+    std::vector<int> actions;   ///< a_t, size T
+    Vector rewards;             ///< r_t received on the step from s_t, size T
+    /// The last step reached a terminal state (goal, collision): its target is
+    /// the actual pay-off. Otherwise the episode was cut (truncated), and its
+    /// last target bootstraps from Q(s_T, .).
+    bool terminated = false;
+    /// Domain-theory error of each step's transition (see ActionModels::
+    /// transition_error), size T; empty without a domain theory.
+    Vector step_errors;
+
+    Index length() const { return static_cast<Index>(actions.size()); }
+    Index observation_dim() const { return states.rows(); }
+};
+
+}  // namespace ebnn::rl

@@ -1,0 +1,49 @@
+#pragma once
+// Q(s, a): one approximator per action (input obs_dim, output 1), as in the
+// paper. Q is 0 everywhere until an action's approximator is first fitted.
+//
+// The approximators see values and slopes divided by value_scale (pay-offs
+// are +-100, approximators are happier near unit scale); everything this
+// class returns is in reward units.
+#include <memory>
+#include <vector>
+
+#include "ebnn/approximator.hpp"
+
+namespace ebnn::rl {
+
+class QFunction {
+public:
+    /// Trainable: one approximator per action.
+    QFunction(std::vector<std::shared_ptr<Approximator>> approximators, double value_scale);
+    /// Fixed: Q_a(s) = value_scale * models[a](s), already "fitted" (tests, tools).
+    static QFunction fixed(std::vector<std::shared_ptr<const DifferentiableModel>> models,
+                           double value_scale = 1.0);
+
+    int action_count() const { return static_cast<int>(models_.size()); }
+    Index observation_dim() const { return obs_dim_; }
+    double value_scale() const { return value_scale_; }
+    bool fitted(int action) const { return fitted_[static_cast<std::size_t>(action)]; }
+    bool supports_slopes() const;
+
+    /// Q (action_count x n) for the states S (obs_dim x n).
+    void values(ConstMatrixRef S, MatrixRef Q) const;
+    /// out = d Q(s, a) / d s (zero before the first fit).
+    void gradient(int action, ConstVectorRef s, VectorRef out) const;
+
+    /// Fit Q_a to `data` given in reward units (values 1 x n, slopes 1*obs x n).
+    FitReport fit(int action, TrainingSet data);
+
+private:
+    QFunction() = default;
+    std::vector<std::shared_ptr<const DifferentiableModel>> models_;
+    std::vector<std::shared_ptr<Approximator>> trainable_;
+    std::vector<bool> fitted_;
+    Index obs_dim_ = 0;
+    double value_scale_ = 1.0;
+};
+
+/// argmax_a of column `col` of a Q matrix; ties go to the lowest index.
+int greedy_action(const Matrix& q, Index col);
+
+}  // namespace ebnn::rl

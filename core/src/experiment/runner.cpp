@@ -1,0 +1,341 @@
+#include "ebnn/experiment/runner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "ebnn/arbitration.hpp"
+#include "ebnn/error.hpp"
+#include "ebnn/experiment/domain_theory_store.hpp"
+#include "ebnn/files.hpp"
+#include "ebnn/plugin.hpp"
+#include "ebnn/random.hpp"
+#include "ebnn/registry.hpp"
+#include "ebnn/rl/learner.hpp"
+#include "ebnn/version.hpp"
+
+namespace ebnn::experiment {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr const char* kStreams[] = {"env", "exploration", "init", "test_starts", "domain_theory"};
+
+double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+json arbitration_block(const json& a) {
+    json out = {{"policy", a.at("policy")}};
+    if (a["policy"] == "lob*") out["delta_max"] = a.at("delta_max");
+    if (a["policy"] == "static") out["alpha"] = a.at("alpha");
+    return out;
+}
+
+rl::LearnerSettings learner_settings(const json& l) {
+    rl::LearnerSettings s;
+    s.td.gamma = l.at("gamma").get<double>();
+    s.td.lambda = l.at("lambda").get<double>();
+    s.max_steps = l.at("max_steps").get<int>();
+    s.delta_mode = l.at("delta") == "chain" ? rl::DeltaMode::chain : rl::DeltaMode::step;
+    s.success_reward = l.at("success_reward").get<double>();
+    s.exploration = rl::ExplorationSettings::from_json(l.at("exploration"));
+    return s;
+}
+
+double mean_of(const std::vector<EpisodeRecord>& e, std::size_t from, double EpisodeRecord::*field) {
+    if (from >= e.size()) return 0.0;
+    double sum = 0.0;
+    for (std::size_t i = from; i < e.size(); ++i) sum += e[i].*field;
+    return sum / static_cast<double>(e.size() - from);
+}
+
+json run_summary(const RunResult& r) {
+    const std::size_t last = r.episodes.size() > 10 ? r.episodes.size() - 10 : 0;
+    return {{"seed", r.seed},
+            {"mean_test_success", mean_of(r.episodes, 0, &EpisodeRecord::test_success)},
+            {"final_test_success", mean_of(r.episodes, last, &EpisodeRecord::test_success)},
+            {"final_test_mean_steps", mean_of(r.episodes, last, &EpisodeRecord::test_mean_steps)},
+            {"mean_alpha", mean_of(r.episodes, 0, &EpisodeRecord::mean_alpha)},
+            {"domain_theory_rms", r.domain_theory_rms >= 0 ? json(r.domain_theory_rms) : json()},
+            {"domain_theory", r.domain_theory_dir},
+            {"seconds", r.seconds}};
+}
+
+json make_summary(const ExperimentConfig& config, const std::vector<RunResult>& runs, double total_seconds,
+                  int threads) {
+    json variants = json::array();
+    for (const auto& v : config.variants) {
+        json per_run = json::array();
+        double sums[5] = {0, 0, 0, 0, 0}, rms = 0, secs = 0;
+        int n = 0, n_rms = 0;
+        for (const auto& r : runs) {
+            if (r.variant != v.name) continue;
+            const json s = run_summary(r);
+            per_run.push_back(s);
+            sums[0] += s["mean_test_success"].get<double>();
+            sums[1] += s["final_test_success"].get<double>();
+            sums[2] += s["final_test_mean_steps"].get<double>();
+            sums[3] += s["mean_alpha"].get<double>();
+            if (r.domain_theory_rms >= 0) rms += r.domain_theory_rms, ++n_rms;
+            secs += r.seconds;
+            ++n;
+        }
+        const double d = n > 0 ? n : 1;
+        variants.push_back({{"name", v.name},
+                            {"arbitration", make_arbitration(arbitration_block(v.config["arbitration"]))->describe()},
+                            {"q_function", v.config["q_function"]["plugin"]},
+                            {"episodes", v.config["learner"]["episodes"]},
+                            {"runs", n},
+                            {"mean_test_success", sums[0] / d},
+                            {"final_test_success", sums[1] / d},
+                            {"final_test_mean_steps", sums[2] / d},
+                            {"mean_alpha", sums[3] / d},
+                            {"domain_theory_rms", n_rms > 0 ? json(rms / n_rms) : json()},
+                            {"seconds", secs},
+                            {"per_run", per_run}});
+    }
+    return {{"experiment", config.name},
+            {"config", config.file.string()},
+            {"measures",
+             {{"mean_test_success", "test success probability (20 fixed starts) averaged over all episodes: "
+                                    "the paper's cumulative success over the first episodes, divided by their number"},
+              {"final_test_success", "test success averaged over the last 10 episodes"}}},
+            {"threads", threads},
+            {"seconds", total_seconds},
+            {"variants", variants}};
+}
+
+std::string csv_row(const EpisodeRecord& e, bool with_seconds) {
+    std::string row = fmt::format("{},{},{},{},{},{}", e.episode, e.steps, e.total_reward, e.test_success,
+                                  e.test_mean_steps, e.mean_alpha);
+    if (with_seconds) row += fmt::format(",{:.4f}", e.seconds);
+    return row;
+}
+
+constexpr const char* kCsvHeader = "episode,steps,return,test_success,test_mean_steps,mean_alpha";
+
+}  // namespace
+
+json seed_streams(std::uint64_t root) {
+    json streams = json::object();
+    for (const char* name : kStreams) streams[name] = derive_seed(root, name);
+    return {{"root", root}, {"streams", streams}};
+}
+
+std::string episodes_csv(const RunResult& run, bool with_seconds) {
+    std::string out = std::string(kCsvHeader) + (with_seconds ? ",seconds\n" : "\n");
+    for (const auto& e : run.episodes) out += csv_row(e, with_seconds) + "\n";
+    return out;
+}
+
+RunResult run_single(const ExperimentConfig& config, const Variant& variant, std::uint64_t seed,
+                     PluginRegistry& registry, DomainTheoryCache& cache,
+                     const std::function<void(const RunResult&, const EpisodeRecord&)>& on_episode) {
+    const auto t_run = Clock::now();
+    const json& c = variant.config;
+    const std::string at = config.label + ": ";
+    RunResult result;
+    result.variant = variant.name;
+    result.seed = seed;
+
+    const auto env_plugin = c["environment"]["plugin"].get<std::string>();
+    const auto env = registry.create_environment(env_plugin, c["environment"]["params"],
+                                                 at + variant.origin.at("environment") + "/params");
+    const Index n = env->observation_dim();
+    const int A = env->action_count();
+
+    const auto init_seed = derive_seed(seed, "init");
+    std::vector<std::shared_ptr<Approximator>> q_models;
+    for (int a = 0; a < A; ++a) {
+        ApproximatorSpec spec;
+        spec.input_dim = n;
+        spec.output_dim = 1;
+        spec.params = c["q_function"]["params"];
+        spec.seed = derive_seed(init_seed, fmt::format("q/{}", a));
+        q_models.push_back(registry.create_approximator(c["q_function"]["plugin"].get<std::string>(), spec,
+                                                        at + variant.origin.at("q_function") + "/params"));
+    }
+    rl::QFunction q(std::move(q_models), c["learner"]["q_scale"].get<double>());
+
+    std::shared_ptr<const rl::ActionModels> models;
+    if (variant.uses_domain_theory()) {
+        const json& dt = c["domain_theory"];
+        DomainTheory theory;
+        if (const auto path = dt["path"].get<std::string>(); !path.empty()) {
+            const DomainTheoryExpectation expected{env_plugin, c["environment"]["params"], n, A};
+            theory = load_domain_theory(path, registry, expected, at + variant.origin.at("domain_theory") + "/path");
+        } else {
+            DomainTheorySettings s;
+            s.env_plugin = env_plugin;
+            s.env_params = c["environment"]["params"];
+            s.plugin = dt["plugin"].get<std::string>();
+            s.params = dt["params"];
+            s.examples_per_action = dt["examples_per_action"].get<int>();
+            s.test_examples_per_action = dt["test_examples_per_action"].get<int>();
+            s.walk_length = dt["walk_length"].get<int>();
+            s.payoff_scale = dt["payoff_scale"].get<double>();
+            s.seed = derive_seed(seed, "domain_theory");
+            theory = cache.get(s);
+        }
+        models = theory.models;
+        result.domain_theory_rms = theory.test_rms;
+        result.domain_theory_dir = theory.dir.string();
+    }
+    const auto arbitration = make_arbitration(arbitration_block(c["arbitration"]),
+                                              at + variant.origin.at("arbitration"));
+    const auto settings = learner_settings(c["learner"]);
+    rl::Learner learner(*env, std::move(q), models, *arbitration, settings, derive_seed(seed, "exploration"));
+
+    std::vector<std::uint64_t> test_starts;
+    Rng test_rng(derive_seed(seed, "test_starts"));
+    for (int i = 0; i < c["evaluation"]["test_starts"].get<int>(); ++i) test_starts.push_back(test_rng.next());
+    Rng env_rng(derive_seed(seed, "env"));
+
+    const int episodes = c["learner"]["episodes"].get<int>();
+    for (int e = 1; e <= episodes; ++e) {
+        const auto t0 = Clock::now();
+        const auto outcome = learner.explore(env_rng.next());
+        const auto stats = learner.replay();
+        const auto eval = rl::evaluate_greedy(*env, learner.q(), test_starts, settings.max_steps,
+                                              settings.success_reward);
+        EpisodeRecord rec;
+        rec.episode = e;
+        rec.steps = outcome.steps;
+        rec.total_reward = outcome.total_reward;
+        rec.test_success = eval.success_rate;
+        rec.test_mean_steps = eval.mean_steps;
+        rec.mean_alpha = stats.mean_alpha;
+        rec.seconds = seconds_since(t0);
+        result.episodes.push_back(rec);
+        if (on_episode) on_episode(result, rec);
+    }
+    result.seconds = seconds_since(t_run);
+    return result;
+}
+
+ExperimentResult run_experiment(const ExperimentConfig& config, PluginRegistry& registry,
+                                const RunOptions& options) {
+    const auto t0 = Clock::now();
+    const auto seeds = options.seeds.empty() ? config.seeds : options.seeds;
+    const int threads = options.threads > 0 ? options.threads : config.threads;
+    const bool write = !options.out_dir.empty();
+
+    fs::path cache_root = config.resolved["domain_theory"]["cache_dir"].get<std::string>();
+    if (cache_root.empty())
+        cache_root = write ? fs::absolute(options.out_dir).parent_path() / "domain-theory-cache"
+                           : fs::temp_directory_path() / "ebnn-domain-theory-cache";
+    DomainTheoryCache cache(cache_root, registry);
+
+    if (write) {
+        fs::create_directories(options.out_dir / "runs");
+        json resolved = config.resolved;
+        resolved["seeds"] = seeds;
+        resolved["threads"] = threads;
+        write_file_atomically(options.out_dir / "config.resolved.json", resolved.dump(2) + "\n");
+        json plugins = json::array();
+        std::vector<std::string> names{config.resolved["environment"]["plugin"].get<std::string>()};
+        for (const auto& v : config.variants) {
+            names.push_back(v.config["q_function"]["plugin"].get<std::string>());
+            if (v.uses_domain_theory() && v.config["domain_theory"]["path"].get<std::string>().empty())
+                names.push_back(v.config["domain_theory"]["plugin"].get<std::string>());
+        }
+        std::sort(names.begin(), names.end());
+        names.erase(std::unique(names.begin(), names.end()), names.end());
+        for (const auto& name : names) {
+            const auto& info = registry.info(name);
+            plugins.push_back({{"name", info.name},
+                               {"kind", to_string(info.kind)},
+                               {"version", info.version},
+                               {"api_version", info.api_version},
+                               {"file", info.file.string()}});
+        }
+        write_file_atomically(options.out_dir / "versions.json",
+                              json{{"ebnn", kVersion}, {"plugin_api", kPluginApiVersion}, {"plugins", plugins}}.dump(2) +
+                                  "\n");
+        json seed_list = json::array();
+        for (auto s : seeds) seed_list.push_back(seed_streams(s));
+        write_file_atomically(options.out_dir / "seeds.json", seed_list.dump(2) + "\n");
+    }
+
+    struct Job {
+        const Variant* variant;
+        std::uint64_t seed;
+    };
+    std::vector<Job> jobs;
+    for (const auto& v : config.variants)
+        for (auto s : seeds) jobs.push_back({&v, s});
+    std::vector<RunResult> results(jobs.size());
+    std::atomic<std::size_t> next{0};
+    std::atomic<bool> failed{false};
+    std::exception_ptr error;
+    std::mutex mutex;
+    auto worker = [&] {
+        for (std::size_t i; !failed && (i = next++) < jobs.size();) {
+            try {
+                const auto& job = jobs[i];
+                const int episodes = job.variant->config["learner"]["episodes"].get<int>();
+                results[i] = run_single(config, *job.variant, job.seed, registry, cache,
+                                        [&](const RunResult& r, const EpisodeRecord& rec) {
+                                            if (!options.progress) return;
+                                            std::lock_guard lock(mutex);
+                                            options.progress(r, rec, episodes);
+                                        });
+                if (write)
+                    write_file_atomically(options.out_dir / "runs" /
+                                              fmt::format("{}-seed{}.csv", slug(job.variant->name), job.seed),
+                                          episodes_csv(results[i]));
+            } catch (...) {
+                std::lock_guard lock(mutex);
+                if (!error) error = std::current_exception();
+                failed = true;
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    const int workers = std::max(1, std::min<int>(threads, static_cast<int>(jobs.size())));
+    for (int t = 1; t < workers; ++t) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+    if (error) std::rethrow_exception(error);
+
+    ExperimentResult out;
+    out.runs = std::move(results);
+    out.summary = make_summary(config, out.runs, seconds_since(t0), threads);
+    if (write) {
+        std::string csv = std::string("variant,seed,") + kCsvHeader + ",seconds\n";
+        for (const auto& r : out.runs)
+            for (const auto& e : r.episodes) csv += fmt::format("\"{}\",{},{}\n", r.variant, r.seed, csv_row(e, true));
+        write_file_atomically(options.out_dir / "episodes.csv", csv);
+        write_file_atomically(options.out_dir / "summary.json", out.summary.dump(2) + "\n");
+    }
+    return out;
+}
+
+std::string format_summary(const json& summary) {
+    std::string out = fmt::format("experiment {}: {:.1f} s\n", summary.value("experiment", std::string()),
+                                  summary.value("seconds", 0.0));
+    out += fmt::format("  {:<28} {:>4} {:>8} {:>13} {:>14} {:>11} {:>10} {:>8} {:>9}\n", "variant", "runs",
+                       "episodes", "mean success", "final success", "final steps", "mean alpha", "DT rms", "time");
+    for (const auto& v : summary["variants"]) {
+        const std::string rms =
+            v["domain_theory_rms"].is_null() ? "-" : fmt::format("{:.4f}", v["domain_theory_rms"].get<double>());
+        out += fmt::format("  {:<28} {:>4} {:>8} {:>13.3f} {:>14.3f} {:>11.1f} {:>10.3f} {:>8} {:>8.1f}s\n",
+                           v["name"].get<std::string>(), v["runs"].get<int>(), v["episodes"].get<int>(),
+                           v["mean_test_success"].get<double>(), v["final_test_success"].get<double>(),
+                           v["final_test_mean_steps"].get<double>(), v["mean_alpha"].get<double>(), rms,
+                           v["seconds"].get<double>());
+    }
+    out += "  mean success: test success (fixed test starts) averaged over all episodes; final: last 10 episodes\n";
+    return out;
+}
+
+}  // namespace ebnn::experiment

@@ -1,0 +1,83 @@
+#include "ebnn/rl/exploration.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "ebnn/error.hpp"
+
+namespace ebnn::rl {
+
+ExplorationSettings ExplorationSettings::from_json(const nlohmann::json& b) {
+    ExplorationSettings s;
+    const auto policy = b.value("policy", std::string("epsilon_greedy"));
+    if (policy == "epsilon_greedy") s.policy = Policy::epsilon_greedy;
+    else if (policy == "boltzmann") s.policy = Policy::boltzmann;
+    else if (policy == "greedy") s.policy = Policy::greedy;
+    else throw ConfigError("exploration: unknown policy \"" + policy + "\"");
+    s.epsilon = b.value("epsilon", s.epsilon);
+    s.epsilon_decay = b.value("epsilon_decay", s.epsilon_decay);
+    s.epsilon_min = b.value("epsilon_min", s.epsilon_min);
+    s.temperature = b.value("temperature", s.temperature);
+    s.temperature_decay = b.value("temperature_decay", s.temperature_decay);
+    s.temperature_min = b.value("temperature_min", s.temperature_min);
+    return s;
+}
+
+std::string ExplorationSettings::describe() const {
+    switch (policy) {
+        case Policy::epsilon_greedy:
+            return fmt::format("epsilon-greedy(epsilon={:g}, decay={:g}, min={:g})", epsilon, epsilon_decay,
+                               epsilon_min);
+        case Policy::boltzmann:
+            return fmt::format("Boltzmann(T={:g}, decay={:g}, min={:g})", temperature, temperature_decay,
+                               temperature_min);
+        case Policy::greedy: return "greedy";
+    }
+    return "?";
+}
+
+Exploration::Exploration(ExplorationSettings settings, std::uint64_t seed)
+    : settings_(settings), rng_(seed) {
+    begin_episode(0);
+}
+
+void Exploration::begin_episode(int episode) {
+    const double e = static_cast<double>(episode);
+    epsilon_ = std::max(settings_.epsilon_min, settings_.epsilon * std::pow(settings_.epsilon_decay, e));
+    temperature_ = std::max(settings_.temperature_min,
+                            settings_.temperature * std::pow(settings_.temperature_decay, e));
+}
+
+int Exploration::greedy_random_tie(ConstVectorRef q) {
+    const double best = q.maxCoeff();
+    int ties = 0;
+    for (Index a = 0; a < q.size(); ++a) ties += q[a] == best;
+    auto pick = static_cast<int>(rng_.below(static_cast<std::uint64_t>(ties)));
+    for (Index a = 0; a < q.size(); ++a)
+        if (q[a] == best && pick-- == 0) return static_cast<int>(a);
+    return 0;
+}
+
+int Exploration::choose(ConstVectorRef q) {
+    const auto n = static_cast<std::uint64_t>(q.size());
+    switch (settings_.policy) {
+        case ExplorationSettings::Policy::epsilon_greedy:
+            if (rng_.uniform() < epsilon_) return static_cast<int>(rng_.below(n));
+            return greedy_random_tie(q);
+        case ExplorationSettings::Policy::boltzmann: {
+            weights_ = ((q.array() - q.maxCoeff()) / temperature_).exp();
+            double u = rng_.uniform() * weights_.sum();
+            for (Index a = 0; a < q.size(); ++a) {
+                u -= weights_[a];
+                if (u < 0.0) return static_cast<int>(a);
+            }
+            return static_cast<int>(q.size() - 1);
+        }
+        case ExplorationSettings::Policy::greedy: return greedy_random_tie(q);
+    }
+    return 0;
+}
+
+}  // namespace ebnn::rl

@@ -1,0 +1,90 @@
+#include "ebnn/rl/q_function.hpp"
+
+#include <string>
+
+#include "ebnn/error.hpp"
+
+namespace ebnn::rl {
+
+namespace {
+
+void check_models(const std::vector<std::shared_ptr<const DifferentiableModel>>& models) {
+    if (models.empty()) throw DimensionError("Q needs one approximator per action, got none");
+    for (std::size_t a = 0; a < models.size(); ++a) {
+        if (!models[a]) throw Error("Q approximator " + std::to_string(a) + " is missing");
+        if (models[a]->output_dim() != 1 || models[a]->input_dim() != models[0]->input_dim())
+            throw DimensionError("Q approximator " + std::to_string(a) + " maps " +
+                                 std::to_string(models[a]->input_dim()) + " -> " +
+                                 std::to_string(models[a]->output_dim()) + ", expected " +
+                                 std::to_string(models[0]->input_dim()) + " -> 1");
+    }
+}
+
+}  // namespace
+
+QFunction::QFunction(std::vector<std::shared_ptr<Approximator>> approximators, double value_scale)
+    : trainable_(std::move(approximators)), value_scale_(value_scale) {
+    if (!(value_scale > 0.0)) throw ConfigError("q_scale must be positive");
+    models_.assign(trainable_.begin(), trainable_.end());
+    check_models(models_);
+    obs_dim_ = models_[0]->input_dim();
+    fitted_.assign(models_.size(), false);
+}
+
+QFunction QFunction::fixed(std::vector<std::shared_ptr<const DifferentiableModel>> models, double value_scale) {
+    check_models(models);
+    QFunction q;
+    q.models_ = std::move(models);
+    q.obs_dim_ = q.models_[0]->input_dim();
+    q.value_scale_ = value_scale;
+    q.fitted_.assign(q.models_.size(), true);
+    return q;
+}
+
+bool QFunction::supports_slopes() const {
+    if (trainable_.empty()) return true;
+    for (const auto& t : trainable_)
+        if (!t->supports_slopes()) return false;
+    return true;
+}
+
+void QFunction::values(ConstMatrixRef S, MatrixRef Q) const {
+    if (S.rows() != obs_dim_ || Q.rows() != action_count() || Q.cols() != S.cols())
+        throw DimensionError("QFunction::values: shapes do not fit");
+    Matrix row(1, S.cols());
+    for (int a = 0; a < action_count(); ++a) {
+        if (!fitted(a)) {
+            Q.row(a).setZero();
+            continue;
+        }
+        models_[static_cast<std::size_t>(a)]->predict_batch(S, row);
+        Q.row(a) = value_scale_ * row;
+    }
+}
+
+void QFunction::gradient(int action, ConstVectorRef s, VectorRef out) const {
+    if (!fitted(action)) {
+        out.setZero();
+        return;
+    }
+    const Vector one = Vector::Constant(1, value_scale_);
+    models_[static_cast<std::size_t>(action)]->vjp(s, one, out);
+}
+
+FitReport QFunction::fit(int action, TrainingSet data) {
+    if (trainable_.empty()) throw Error("this Q function is fixed; it cannot be fitted");
+    data.targets /= value_scale_;
+    if (data.has_slopes()) data.slopes /= value_scale_;
+    const auto report = trainable_[static_cast<std::size_t>(action)]->fit(data);
+    fitted_[static_cast<std::size_t>(action)] = true;
+    return report;
+}
+
+int greedy_action(const Matrix& q, Index col) {
+    Index best = 0;
+    for (Index a = 1; a < q.rows(); ++a)
+        if (q(a, col) > q(best, col)) best = a;
+    return static_cast<int>(best);
+}
+
+}  // namespace ebnn::rl
