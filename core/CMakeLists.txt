@@ -18,6 +18,7 @@ file(RELATIVE_PATH lib_to_plugins "/${CMAKE_INSTALL_LIBDIR}" "/${EBNN_INSTALL_PL
 file(RELATIVE_PATH lib_to_schemas "/${CMAKE_INSTALL_LIBDIR}" "/${EBNN_INSTALL_SCHEMA_DIR}")
 target_compile_definitions(ebnn_core PRIVATE
   EBNN_BUILD_PLUGIN_DIR="${EBNN_PLUGIN_OUTPUT_DIR}"
+  EBNN_BUILD_CORE_DIR="$<TARGET_FILE_DIR:ebnn_core>"
   EBNN_SOURCE_SCHEMA_DIR="${PROJECT_SOURCE_DIR}/schemas"
   EBNN_INSTALL_LIB_TO_PLUGINS="${lib_to_plugins}"
   EBNN_INSTALL_LIB_TO_SCHEMAS="${lib_to_schemas}")

@@ -18,7 +18,7 @@ Explanation ModelDomainTheory::explain(ConstVectorRef x, ConstVectorRef observed
                              std::to_string(model_->output_dim()));
     Explanation e;
     e.value = model_->predict(x);
-    e.slope = model_->jacobian(x);
+    e.slope = model_->jacobian_at(x);
     e.delta = std::sqrt((e.value - observed).squaredNorm() / static_cast<double>(observed.size()));
     return e;
 }

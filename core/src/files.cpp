@@ -16,7 +16,9 @@ namespace ebnn {
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
     namespace fs = std::filesystem;
     const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-    fs::create_directories(dir);
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw Error("cannot write " + path.string() + ": cannot create " + dir.string() + ": " + ec.message());
     // Unique per process and call, so concurrent writers never share a temp file.
     static thread_local Rng rng(derive_seed(static_cast<std::uint64_t>(::getpid()), "tmpfile") ^
                                 reinterpret_cast<std::uintptr_t>(&content));

@@ -29,6 +29,40 @@ std::string json_pointer(const std::vector<std::string>& context) {
     return pointer.empty() ? "/" : pointer;
 }
 
+// The subschema that governs the instance at `context`, following
+// "properties", "items" and "additionalProperties" (enough for our schemas).
+const nlohmann::json* subschema_at(const nlohmann::json& schema, const std::vector<std::string>& context) {
+    const nlohmann::json* node = &schema;
+    for (const auto& part : context) {
+        if (part == "<root>") continue;
+        const std::string token = part.size() >= 2 ? part.substr(1, part.size() - 2) : part;
+        if (!node->is_object()) return nullptr;
+        if (node->contains("properties") && (*node)["properties"].contains(token))
+            node = &(*node)["properties"][token];
+        else if (node->contains("items") && (*node)["items"].is_object())
+            node = &(*node)["items"];
+        else if (node->contains("additionalProperties") && (*node)["additionalProperties"].is_object())
+            node = &(*node)["additionalProperties"];
+        else
+            return nullptr;
+    }
+    return node;
+}
+
+// "type integer, minimum 1": what the schema wants at one place, briefly.
+std::string expectation(const nlohmann::json* sub) {
+    if (!sub || !sub->is_object()) return {};
+    std::string text;
+    for (const char* key : {"type", "enum", "const", "minimum", "exclusiveMinimum", "maximum",
+                            "exclusiveMaximum", "minItems", "maxItems", "minLength", "pattern", "required"}) {
+        if (!sub->contains(key)) continue;
+        if (!text.empty()) text += ", ";
+        const auto& value = (*sub)[key];
+        text += std::string(key) + " " + (value.is_string() ? value.get<std::string>() : value.dump());
+    }
+    return text;
+}
+
 bool is_strict_prefix(const std::vector<std::string>& a, const std::vector<std::string>& b) {
     return a.size() < b.size() && std::equal(a.begin(), a.end(), b.begin());
 }
@@ -79,6 +113,8 @@ void validate_json(const nlohmann::json& instance, const nlohmann::json& schema_
         for (const auto& other : errors) summary = summary || is_strict_prefix(e.context, other.context);
         if (summary) continue;
         message += "\n  at " + json_pointer(e.context) + ": " + e.description;
+        if (const auto wanted = expectation(subschema_at(schema_json, e.context)); !wanted.empty())
+            message += " (expected " + wanted + ")";
         if (++shown == 10) break;
     }
     throw ConfigError(message);

@@ -40,7 +40,7 @@ Vector DifferentiableModel::predict(ConstVectorRef x) const {
     return y;
 }
 
-Matrix DifferentiableModel::predict(ConstMatrixRef X) const {
+Matrix DifferentiableModel::predict_many(ConstMatrixRef X) const {
     if (X.rows() != input_dim())
         throw DimensionError("model expects inputs with " + std::to_string(input_dim()) +
                              " rows, got " + std::to_string(X.rows()));
@@ -49,7 +49,7 @@ Matrix DifferentiableModel::predict(ConstMatrixRef X) const {
     return Y;
 }
 
-Vector DifferentiableModel::vjp(ConstVectorRef x, ConstVectorRef v) const {
+Vector DifferentiableModel::vjp_at(ConstVectorRef x, ConstVectorRef v) const {
     check_input(x);
     if (v.size() != output_dim())
         throw DimensionError("vjp expects a cotangent of size " + std::to_string(output_dim()) +
@@ -59,7 +59,7 @@ Vector DifferentiableModel::vjp(ConstVectorRef x, ConstVectorRef v) const {
     return out;
 }
 
-Matrix DifferentiableModel::jacobian(ConstVectorRef x) const {
+Matrix DifferentiableModel::jacobian_at(ConstVectorRef x) const {
     check_input(x);
     Matrix J(output_dim(), input_dim());
     jacobian(x, J);

@@ -11,6 +11,11 @@ std::filesystem::path core_library_dir() {
     return std::filesystem::path(self.parent_path().string());
 }
 
+bool running_from_build_tree() {
+    std::error_code ec;
+    return std::filesystem::equivalent(core_library_dir(), EBNN_BUILD_CORE_DIR, ec);
+}
+
 std::filesystem::path installed_plugin_dir() {
     return core_library_dir() / EBNN_INSTALL_LIB_TO_PLUGINS;
 }

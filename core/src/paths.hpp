@@ -8,6 +8,10 @@ namespace ebnn::detail {
 /// The folder holding libebnn_core.so (the build tree's or the install's).
 std::filesystem::path core_library_dir();
 
+/// True when this is the build tree's libebnn_core.so, not an installed copy:
+/// only then is the build tree's plugin folder on the search path.
+bool running_from_build_tree();
+
 /// <libdir>/ebnn/plugins of an install.
 std::filesystem::path installed_plugin_dir();
 

@@ -68,7 +68,8 @@ std::vector<fs::path> PluginRegistry::default_search_path(const std::vector<fs::
         for (std::string part; std::getline(ss, part, ':');)
             if (!part.empty()) dirs.emplace_back(part);
     }
-    dirs.emplace_back(EBNN_BUILD_PLUGIN_DIR);
+    // An installed copy must not pick up plugins from the tree it was built in.
+    if (detail::running_from_build_tree()) dirs.emplace_back(EBNN_BUILD_PLUGIN_DIR);
     dirs.push_back(detail::installed_plugin_dir());
     std::vector<fs::path> unique;
     for (auto& d : dirs) {

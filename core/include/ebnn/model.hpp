@@ -34,11 +34,13 @@ public:
     /// y = f(x). Default: a batch of one.
     virtual void predict_one(ConstVectorRef x, VectorRef y) const;
 
-    // Allocating conveniences for tests, tools and tutorials.
+    // Allocating, dimension-checked conveniences for tests, tools and
+    // tutorials. Distinct names, so that overriding a virtual above never
+    // hides them in a derived class.
     Vector predict(ConstVectorRef x) const;
-    Matrix predict(ConstMatrixRef X) const;
-    Vector vjp(ConstVectorRef x, ConstVectorRef v) const;
-    Matrix jacobian(ConstVectorRef x) const;
+    Matrix predict_many(ConstMatrixRef X) const;
+    Vector vjp_at(ConstVectorRef x, ConstVectorRef v) const;
+    Matrix jacobian_at(ConstVectorRef x) const;
 
 protected:
     /// Throws DimensionError when x or v do not fit this model.

@@ -1,0 +1,92 @@
+#include <catch2/catch.hpp>
+
+#include "ebnn/chain.hpp"
+#include "ebnn/error.hpp"
+#include "ebnn/explanation.hpp"
+#include "ebnn/finite_difference.hpp"
+#include "ebnn/random.hpp"
+#include "test_models.hpp"
+
+namespace {
+
+using ebnn::Matrix;
+using ebnn::Vector;
+
+Matrix random_matrix(ebnn::Rng& rng, ebnn::Index rows, ebnn::Index cols) {
+    Matrix m(rows, cols);
+    for (ebnn::Index i = 0; i < m.size(); ++i) m.data()[i] = rng.uniform(-1.0, 1.0);
+    return m;
+}
+
+std::shared_ptr<ebnn::test::SineLayer> sine(ebnn::Rng& rng, ebnn::Index out, ebnn::Index in) {
+    return std::make_shared<ebnn::test::SineLayer>(random_matrix(rng, out, in), random_matrix(rng, out, 1).col(0));
+}
+
+void check_against_finite_differences(const ebnn::DifferentiableModel& model, ebnn::Rng& rng) {
+    for (int trial = 0; trial < 5; ++trial) {
+        const Vector x = random_matrix(rng, model.input_dim(), 1).col(0);
+        const Matrix numeric = ebnn::numerical_jacobian(model, x);
+        const Matrix J = model.jacobian_at(x);
+        CHECK(ebnn::relative_error(J, numeric) < 1e-7);
+        const Vector v = random_matrix(rng, model.output_dim(), 1).col(0);
+        CHECK(ebnn::relative_error(model.vjp_at(x, v), numeric.transpose() * v) < 1e-7);
+        Vector y(model.output_dim()), g(model.input_dim());
+        model.predict_and_vjp(x, v, y, g);
+        CHECK(ebnn::relative_error(y, model.predict(x)) < 1e-14);
+        CHECK(ebnn::relative_error(g, numeric.transpose() * v) < 1e-7);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("the cup-shaped chain f3(f1(x), f2(x)) obeys the chain rule") {
+    ebnn::Rng rng(7);
+    auto f1 = sine(rng, 1, 5), f2 = sine(rng, 1, 5);
+    auto f3 = std::make_shared<ebnn::test::Product>();
+    auto chain = ebnn::sequence({ebnn::parallel({f1, f2}), f3});
+    REQUIRE(chain->input_dim() == 5);
+    REQUIRE(chain->output_dim() == 1);
+
+    const Vector x = random_matrix(rng, 5, 1).col(0);
+    // Value: the composition by hand.
+    CHECK(chain->predict(x)[0] == Approx(f1->predict(x)[0] * f2->predict(x)[0]).epsilon(1e-14));
+    // Derivative: d(f1 f2) = f2 df1 + f1 df2.
+    const Matrix expected = f2->predict(x)[0] * f1->jacobian_at(x) + f1->predict(x)[0] * f2->jacobian_at(x);
+    CHECK(ebnn::relative_error(chain->jacobian_at(x), expected) < 1e-12);
+    check_against_finite_differences(*chain, rng);
+}
+
+TEST_CASE("deep sequences, selections and batches agree with finite differences") {
+    ebnn::Rng rng(11);
+    auto picked = ebnn::select_inputs(6, {4, 0, 2});
+    auto chain = ebnn::sequence({picked, sine(rng, 4, 3), sine(rng, 3, 4), sine(rng, 2, 3)});
+    check_against_finite_differences(*chain, rng);
+    check_against_finite_differences(*ebnn::parallel({chain, sine(rng, 3, 6), picked}), rng);
+
+    const Matrix X = random_matrix(rng, 6, 9);
+    const Matrix Y = chain->predict_many(X);
+    for (ebnn::Index j = 0; j < X.cols(); ++j) CHECK(ebnn::relative_error(Y.col(j), chain->predict(Vector(X.col(j)))) < 1e-14);
+}
+
+TEST_CASE("chains refuse pieces that do not fit") {
+    ebnn::Rng rng(3);
+    CHECK_THROWS_AS(ebnn::sequence({sine(rng, 2, 3), sine(rng, 1, 3)}), ebnn::DimensionError);
+    CHECK_THROWS_AS(ebnn::parallel({sine(rng, 1, 3), sine(rng, 1, 4)}), ebnn::DimensionError);
+    CHECK_THROWS_AS(ebnn::select_inputs(3, {3}), ebnn::DimensionError);
+    CHECK_THROWS_AS(ebnn::sequence({}), ebnn::DimensionError);
+    auto model = sine(rng, 2, 3);
+    CHECK_THROWS_AS(model->predict(Vector::Zero(4)), ebnn::DimensionError);
+}
+
+TEST_CASE("a model domain theory explains with value, slope and error") {
+    ebnn::Rng rng(5);
+    auto f = sine(rng, 1, 3);
+    ebnn::ModelDomainTheory theory(f);
+    const Vector x = random_matrix(rng, 3, 1).col(0);
+    const double truth = f->predict(x)[0] + 0.3;
+    const auto e = theory.explain(x, Vector::Constant(1, truth));
+    CHECK(e.value[0] == Approx(truth - 0.3));
+    CHECK(e.delta == Approx(0.3));
+    CHECK(ebnn::relative_error(e.slope, f->jacobian_at(x)) < 1e-15);
+    CHECK_THROWS_AS(theory.explain(x, Vector::Zero(2)), ebnn::DimensionError);
+}

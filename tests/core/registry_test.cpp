@@ -1,0 +1,118 @@
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <fstream>
+
+#include "ebnn/error.hpp"
+#include "ebnn/registry.hpp"
+
+using Catch::Matchers::Contains;
+
+namespace {
+ebnn::PluginRegistry test_registry() { return ebnn::PluginRegistry({EBNN_TEST_PLUGIN_DIR}); }
+ebnn::ApproximatorSpec spec(ebnn::Index in, ebnn::Index out) {
+    ebnn::ApproximatorSpec s;
+    s.input_dim = in;
+    s.output_dim = out;
+    return s;
+}
+}  // namespace
+
+TEST_CASE("plugins are found by name and report their metadata") {
+    ebnn::PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
+    const auto& info = registry.info("toy-linear");
+    CHECK(info.name == "toy-linear");
+    CHECK(info.kind == ebnn::PluginKind::approximator);
+    CHECK(info.api_version == ebnn::kPluginApiVersion);
+    CHECK(info.file.filename() == "ebnn-toy-linear.so");
+    CHECK(info.parameter_schema["properties"].contains("bias"));
+
+    auto model = registry.create_approximator("toy-linear", spec(2, 1));
+    CHECK(model->predict(ebnn::Vector::Ones(2))[0] == 0.0);
+}
+
+TEST_CASE("the search path starts with explicit folders, then the environment") {
+    ::setenv("EBNN_PLUGIN_PATH", "/tmp/ebnn-a:/tmp/ebnn-b", 1);
+    const auto path = ebnn::PluginRegistry::default_search_path({"/opt/first"});
+    ::unsetenv("EBNN_PLUGIN_PATH");
+    REQUIRE(path.size() >= 4);
+    CHECK(path[0] == "/opt/first");
+    CHECK(path[1] == "/tmp/ebnn-a");
+    CHECK(path[2] == "/tmp/ebnn-b");
+}
+
+TEST_CASE("a missing plugin names every folder searched") {
+    ebnn::PluginRegistry registry({EBNN_TEST_PLUGIN_DIR, "/nonexistent/plugins"});
+    CHECK_THROWS_AS(registry.info("no-such-plugin"), ebnn::PluginError);
+    CHECK_THROWS_WITH(registry.info("no-such-plugin"),
+                      Contains("no-such-plugin") && Contains(EBNN_TEST_PLUGIN_DIR) &&
+                          Contains("/nonexistent/plugins") && Contains("does not exist"));
+}
+
+TEST_CASE("a plugin of another API version is refused, naming both versions") {
+    auto registry = test_registry();
+    const auto theirs = std::to_string(ebnn::kPluginApiVersion + 1);
+    const auto ours = std::to_string(ebnn::kPluginApiVersion);
+    CHECK_THROWS_WITH(registry.info("future-api"),
+                      Contains("version " + theirs) && Contains("version " + ours));
+}
+
+TEST_CASE("a library without the entry point, or a file that is no library, is refused") {
+    auto registry = test_registry();
+    CHECK_THROWS_WITH(registry.info("no-entry"), Contains("not an EBNN plugin"));
+    const std::string bogus = std::string(EBNN_BINARY_DIR) + "/ebnn-bogus.so";
+    { std::ofstream(bogus) << "not an ELF file"; }
+    // The loader's own message (from dlerror) is part of the error.
+    CHECK_THROWS_WITH(registry.info(bogus), Contains("cannot load plugin") && Contains("ebnn-bogus.so:"));
+}
+
+TEST_CASE("a plugin of the wrong kind is refused where the other kind is needed") {
+    auto registry = test_registry();
+    CHECK_THROWS_WITH(registry.create_approximator("toy-env", spec(1, 1), "exp.json: /q_function"),
+                      Contains("exp.json: /q_function") && Contains("is an environment"));
+    CHECK_THROWS_AS(registry.create_environment("toy-linear", {}), ebnn::PluginError);
+}
+
+TEST_CASE("parameters are validated against the plugin's schema, with defaults") {
+    auto registry = test_registry();
+    CHECK(registry.resolve_params("toy-linear", {}) == nlohmann::json{{"bias", 0.0}});
+    CHECK_THROWS_WITH(registry.create_approximator("toy-linear", [] {
+                          auto s = spec(1, 1);
+                          s.params = {{"bias", "high"}};
+                          return s;
+                      }(), "exp.json: /q_function/params"),
+                      Contains("exp.json: /q_function/params") && Contains("at /bias"));
+    CHECK_THROWS_WITH(registry.resolve_params("toy-linear", {{"colour", 1}}), Contains("colour"));
+}
+
+TEST_CASE("created objects outlive the registry that loaded them") {
+    std::shared_ptr<ebnn::Approximator> model;
+    std::shared_ptr<ebnn::Environment> env;
+    {
+        auto registry = test_registry();
+        auto s = spec(1, 1);
+        s.params = {{"bias", 2.5}};
+        model = registry.create_approximator("toy-linear", s);
+        env = registry.create_environment("toy-env", {});
+    }
+    // The registry is gone: the libraries must still be mapped (the objects'
+    // deleters hold them), so virtual calls and destruction keep working.
+    CHECK(model->predict(ebnn::Vector::Zero(1))[0] == 2.5);
+    env->reset(2);
+    CHECK(env->step(1).terminated);
+    model.reset();
+    env.reset();
+}
+
+TEST_CASE("discover lists valid plugins and reports broken ones") {
+    auto registry = test_registry();
+    std::vector<std::string> problems;
+    const auto found = registry.discover(&problems);
+    auto has = [&](const std::string& name) {
+        return std::any_of(found.begin(), found.end(), [&](auto& p) { return p.name == name; });
+    };
+    CHECK(has("toy-linear"));
+    CHECK(has("toy-env"));
+    CHECK_FALSE(has("future-api"));
+    CHECK(problems.size() >= 2);  // future-api and no-entry
+}
