@@ -1,0 +1,25 @@
+# Checks that hold for every plugin the project ships, whatever it is.
+set(EBNN_SHIPPED_PLUGINS mlp nearest simworld xavier)
+ebnn_add_test(NAME test_shipped SOURCES shipped_plugins_test.cpp)
+foreach(name IN LISTS EBNN_SHIPPED_PLUGINS)
+  if(TARGET ebnn-${name})
+    add_dependencies(test_shipped ebnn-${name})
+    list(APPEND built "${name}")
+  endif()
+endforeach()
+list(JOIN built "," built_csv)
+target_compile_definitions(test_shipped PRIVATE EBNN_SHIPPED_PLUGINS="${built_csv}")
+
+# The command line as a user meets it.
+add_test(NAME "cli: --version" COMMAND ebnn --version)
+set_tests_properties("cli: --version" PROPERTIES PASS_REGULAR_EXPRESSION "ebnn ${PROJECT_VERSION} \\(plugin API [0-9]+\\)")
+add_test(NAME "cli: --help lists subcommands" COMMAND ebnn --help)
+set_tests_properties("cli: --help lists subcommands" PROPERTIES PASS_REGULAR_EXPRESSION "plugins.*List every plugin")
+add_test(NAME "cli: plugins" COMMAND ebnn plugins)
+set_tests_properties("cli: plugins" PROPERTIES
+  PASS_REGULAR_EXPRESSION "mlp +approximator +[0-9]+ .*ebnn-mlp\\.so"
+  ENVIRONMENT "EBNN_PLUGIN_PATH=")
+add_test(NAME "cli: a missing plugin folder is named" COMMAND ebnn --plugin-path /nonexistent/dir plugins --search-path)
+set_tests_properties("cli: a missing plugin folder is named" PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/dir")
+add_test(NAME "cli: unknown subcommand fails" COMMAND ebnn frobnicate)
+set_tests_properties("cli: unknown subcommand fails" PROPERTIES WILL_FAIL TRUE)
