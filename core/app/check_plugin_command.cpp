@@ -1,0 +1,64 @@
+// `ebnn check-plugin NAME`: the conformance checks every approximator plugin
+// must pass (see ebnn/conformance.hpp), as a readable report.
+#include <iostream>
+#include <memory>
+
+#include "command.hpp"
+#include "ebnn/conformance.hpp"
+#include "ebnn/error.hpp"
+#include "ebnn/files.hpp"
+#include "ebnn/registry.hpp"
+
+namespace ebnn::app {
+namespace {
+
+struct CheckPluginArgs {
+    std::string plugin;
+    std::string params = "{}";
+    ConformanceOptions options;
+};
+
+nlohmann::json parse_params(const std::string& text) {
+    // "@file.json" reads the block from a file.
+    const bool from_file = !text.empty() && text.front() == '@';
+    const std::string source = from_file ? read_file(text.substr(1)) : text;
+    nlohmann::json params;
+    try {
+        params = nlohmann::json::parse(source);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw ConfigError("--params " + (from_file ? text.substr(1) : std::string("value")) +
+                          " is not JSON: " + e.what());
+    }
+    if (!params.is_object()) throw ConfigError("--params must be a JSON object, got " + params.dump());
+    return params;
+}
+
+const CommandRegistration registration{"check-plugin", [](CLI::App& app, const GlobalOptions& global) {
+    auto args = std::make_shared<CheckPluginArgs>();
+    auto* cmd = app.add_subcommand("check-plugin",
+                                   "Run the conformance checks every approximator plugin must pass");
+    cmd->add_option("plugin", args->plugin, "Plugin name (found on the search path) or path to ebnn-<name>.so")
+        ->required();
+    cmd->add_option("--params", args->params, "Parameter block as JSON, or @FILE (default: {})")
+        ->type_name("JSON");
+    cmd->add_option("--input-dim", args->options.input_dim, "Input size of the test problems")
+        ->capture_default_str()->check(CLI::Range(1, 1000));
+    cmd->add_option("--output-dim", args->options.output_dim, "Output size of the test problems")
+        ->capture_default_str()->check(CLI::Range(1, 1000));
+    cmd->add_option("--seed", args->options.seed, "Seed of the test problems and models")->capture_default_str();
+    cmd->add_option("--threads", args->options.threads, "Threads of the thread-safety check")
+        ->capture_default_str()->check(CLI::Range(2, 64));
+    cmd->add_option("--fd-tolerance", args->options.fd_tolerance,
+                    "Max scale-aware error of the Jacobian against finite differences")
+        ->capture_default_str();
+    return std::function<int()>([args, &global] {
+        args->options.params = parse_params(args->params);
+        PluginRegistry registry(global.plugin_path);
+        const ConformanceReport report = check_approximator_plugin(registry, args->plugin, args->options);
+        std::cout << report.format();
+        return report.passed() ? 0 : 1;
+    });
+}};
+
+}  // namespace
+}  // namespace ebnn::app
