@@ -1,0 +1,66 @@
+// `ebnn run CONFIG.json`: run an EBNN reinforcement-learning experiment
+// (environment, domain theory, Q approximator, arbitration, learner, seeds,
+// variants) and write its run folder.
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "command.hpp"
+#include "ebnn/experiment/config.hpp"
+#include "ebnn/experiment/runner.hpp"
+#include "ebnn/registry.hpp"
+
+namespace ebnn::app {
+namespace {
+
+struct RunArgs {
+    std::string config;
+    std::string out;
+    int threads = 0;
+    std::vector<std::uint64_t> seeds;
+    bool quiet = false;
+};
+
+const CommandRegistration registration{"run", [](CLI::App& app, const GlobalOptions& global) {
+    auto* cmd = app.add_subcommand("run", "Run an experiment config (EBNN Q-learning; see examples/configs)");
+    auto args = std::make_shared<RunArgs>();
+    cmd->add_option("config", args->config, "Experiment config (JSON, schemas/experiment.schema.json)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--out", args->out, "Run folder to write (default: runs/<experiment name>)")->type_name("DIR");
+    cmd->add_option("--threads", args->threads, "Runs in parallel (default: the config's 'threads')")
+        ->check(CLI::Range(1, 256));
+    cmd->add_option("--seeds", args->seeds, "Run seeds, replacing the config's 'seeds'")->delimiter(',');
+    cmd->add_flag("--quiet,-q", args->quiet, "No per-episode progress; only the final summary");
+    return std::function<int()>([args, &global] {
+        PluginRegistry registry(global.plugin_path);
+        const auto config = experiment::load_experiment(args->config, registry);
+        experiment::RunOptions options;
+        options.out_dir = args->out.empty() ? std::filesystem::path("runs") / config.name : std::filesystem::path(args->out);
+        options.threads = args->threads;
+        options.seeds = args->seeds;
+        if (!args->quiet)
+            options.progress = [](const experiment::RunResult& run, const experiment::EpisodeRecord& e, int total) {
+                std::cout << fmt::format(
+                                 "{:<24} seed {:<4} episode {:>4}/{:<4} steps {:>4} return {:>6.1f} | test success "
+                                 "{:.2f} steps {:>5.1f} | alpha {:.2f} | {:.2f} s\n",
+                                 run.variant, run.seed, e.episode, total, e.steps, e.total_reward, e.test_success,
+                                 e.test_mean_steps, e.mean_alpha, e.seconds)
+                          << std::flush;
+            };
+        const auto seeds = options.seeds.empty() ? config.seeds : options.seeds;
+        if (!args->quiet)
+            std::cout << fmt::format("{}: {} variant(s) x {} seed(s), {} thread(s); writing {}\n", config.name,
+                                     config.variants.size(), seeds.size(),
+                                     options.threads > 0 ? options.threads : config.threads,
+                                     options.out_dir.string());
+        const auto result = experiment::run_experiment(config, registry, options);
+        std::cout << experiment::format_summary(result.summary);
+        std::cout << "results: " << options.out_dir.string() << "\n";
+        return 0;
+    });
+}};
+
+}  // namespace
+}  // namespace ebnn::app

@@ -1,0 +1,15 @@
+# EBNN reinforcement learning: Eq. 4 targets, Eq. 7 slopes vs finite
+# differences, experiment configs, determinism, and learning with the real
+# plugins (mlp, nearest, simworld).
+ebnn_add_test(NAME test_rl SOURCES
+  td_targets_test.cpp
+  slopes_test.cpp
+  config_test.cpp
+  domain_theory_test.cpp
+  determinism_test.cpp
+  learning_test.cpp)
+foreach(dep ebnn_test_plugins ebnn-mlp ebnn-nearest ebnn-simworld)
+  if(TARGET ${dep})
+    add_dependencies(test_rl ${dep})
+  endif()
+endforeach()
