@@ -1,0 +1,164 @@
+// Prediction and input derivatives of NearestModel (see nearest_model.hpp
+// for the formulas). Brute-force search: the memories here hold at most a
+// few thousand points, and a linear scan over contiguous columns beats a tree
+// at that size and in 46 dimensions.
+#include "nearest_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "ebnn/error.hpp"
+
+namespace ebnn::nearest {
+namespace {
+
+/// Per-thread work space: const methods stay thread-safe and allocate only
+/// the first time a thread meets a larger problem.
+struct Scratch {
+    std::vector<Index> index;
+    std::vector<double> dist2, weight, dist, dot;
+    Vector diff, value, stv;
+
+    void fit(Index k, Index d, Index m) {
+        if (index.size() < static_cast<std::size_t>(k)) {
+            index.resize(static_cast<std::size_t>(k));
+            dist2.resize(index.size());
+            weight.resize(index.size());
+            dist.resize(index.size());
+            dot.resize(index.size());
+        }
+        if (diff.size() != d) diff.resize(d), stv.resize(d);
+        if (value.size() != m) value.resize(m);
+    }
+};
+
+thread_local Scratch scratch;
+
+}  // namespace
+
+NearestModel::NearestModel(Index input_dim, Index output_dim, Options options)
+    : d_(input_dim), m_(output_dim), opt_(std::move(options)) {
+    if (d_ <= 0 || m_ <= 0) throw DimensionError("nearest: input and output sizes must be positive");
+    if (opt_.input_scale.size() == 0) opt_.input_scale = Vector::Ones(d_);
+    if (opt_.input_scale.size() != d_)
+        throw DimensionError("nearest: input_scale has " + std::to_string(opt_.input_scale.size()) +
+                             " entries for " + std::to_string(d_) + " inputs");
+    inv_scale2_ = opt_.input_scale.array().square().inverse().matrix();
+    X_.resize(d_, 0);
+    Y_.resize(m_, 0);
+}
+
+void NearestModel::evaluate(ConstVectorRef x, VectorRef y, const double* v, double* out) const {
+    y.setZero();
+    Eigen::Map<Vector> grad(out, out ? d_ : 0);
+    if (out) grad.setZero();
+    const Index n = X_.cols();
+    if (n == 0) return;
+    const Index K = std::min(opt_.neighbors, n);
+    Scratch& s = scratch;
+    s.fit(K, d_, m_);
+
+    // K nearest, sorted by distance; strict comparisons keep the earlier
+    // stored point first on ties, so results never depend on the thread.
+    Index count = 0;
+    for (Index i = 0; i < n; ++i) {
+        const double dd = ((x - X_.col(i)).array().square() * inv_scale2_.array()).sum();
+        Index pos;
+        if (count < K) pos = count++;
+        else if (dd < s.dist2[static_cast<std::size_t>(K - 1)]) pos = K - 1;
+        else continue;
+        for (; pos > 0 && s.dist2[static_cast<std::size_t>(pos - 1)] > dd; --pos) {
+            s.dist2[static_cast<std::size_t>(pos)] = s.dist2[static_cast<std::size_t>(pos - 1)];
+            s.index[static_cast<std::size_t>(pos)] = s.index[static_cast<std::size_t>(pos - 1)];
+        }
+        s.dist2[static_cast<std::size_t>(pos)] = dd;
+        s.index[static_cast<std::size_t>(pos)] = i;
+    }
+
+    const bool weighted = opt_.weighting == Weighting::inverse_distance && K > 1;
+    double U = 0.0;
+    for (Index k = 0; k < K; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        if (weighted) {
+            s.dist[kk] = std::sqrt(s.dist2[kk]);
+            const double base = s.dist[kk] + opt_.distance_epsilon;
+            s.weight[kk] = opt_.distance_power == 1.0 ? 1.0 / base : std::pow(base, -opt_.distance_power);
+        } else {
+            s.weight[kk] = 1.0;
+        }
+        U += s.weight[kk];
+    }
+    for (Index k = 0; k < K; ++k) s.weight[static_cast<std::size_t>(k)] /= U;
+
+    const bool slopes = S_.size() > 0;
+    const Eigen::Map<const Vector> vv(v, v ? m_ : 0);
+    for (Index k = 0; k < K; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        const Index i = s.index[kk];
+        const double w = s.weight[kk];
+        s.value = Y_.col(i);  // g_k = y_k + S_k (x - x_k)
+        if (slopes) {
+            const Eigen::Map<const Matrix> Sk(S_.col(i).data(), m_, d_);
+            s.diff.noalias() = x - X_.col(i);
+            s.value.noalias() += Sk * s.diff;
+            if (out) {
+                s.stv.noalias() = Sk.transpose() * vv;
+                grad += w * s.stv;
+            }
+        }
+        y += w * s.value;
+        if (out) s.dot[kk] = vv.dot(s.value);
+    }
+    if (!out || !weighted) return;
+
+    // Weight derivatives: sum_k (c_k - c_bar) / U * grad u_k, c = v . g.
+    // (U here is the unnormalised sum, u_k = w_k U.)
+    const double c_bar = vv.dot(y);
+    const double p = opt_.distance_power;
+    for (Index k = 0; k < K; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        const double dk = s.dist[kk];
+        if (dk == 0.0) continue;  // the cone's tip: no derivative, take 0
+        const double base = dk + opt_.distance_epsilon;
+        const double u = s.weight[kk] * U;
+        // grad u_k = -p u_k / base * (x - x_k) / (scale^2 d_k)
+        const double coef = (s.dot[kk] - c_bar) / U * (-p * u / (base * dk));
+        grad += coef * ((x - X_.col(s.index[kk])).array() * inv_scale2_.array()).matrix();
+    }
+}
+
+void NearestModel::predict_batch(ConstMatrixRef X, MatrixRef Y) const {
+    if (X.rows() != d_ || Y.rows() != m_ || Y.cols() != X.cols())
+        throw DimensionError("nearest: predict_batch expects " + std::to_string(d_) + " x n inputs and " +
+                             std::to_string(m_) + " x n outputs");
+    for (Index c = 0; c < X.cols(); ++c) evaluate(X.col(c), Y.col(c), nullptr, nullptr);
+}
+
+void NearestModel::predict_one(ConstVectorRef x, VectorRef y) const {
+    check_input(x);
+    if (y.size() != m_) throw DimensionError("nearest: predict_one expects an output of size " + std::to_string(m_));
+    evaluate(x, y, nullptr, nullptr);
+}
+
+void NearestModel::check_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef out) const {
+    check_input(x);
+    if (v.size() != m_ || out.size() != d_)
+        throw DimensionError("nearest: vjp expects a cotangent of size " + std::to_string(m_) +
+                             " and an output of size " + std::to_string(d_));
+}
+
+void NearestModel::vjp(ConstVectorRef x, ConstVectorRef v, VectorRef out) const {
+    check_vjp(x, v, out);
+    thread_local Vector y;
+    if (y.size() != m_) y.resize(m_);
+    evaluate(x, y, v.data(), out.data());
+}
+
+void NearestModel::predict_and_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef y, VectorRef out) const {
+    check_vjp(x, v, out);
+    evaluate(x, y, v.data(), out.data());
+}
+
+}  // namespace ebnn::nearest
