@@ -1,0 +1,40 @@
+#pragma once
+// Activations and their first two derivatives, the derivatives written in
+// terms of the activation value a = act(z) (what the passes keep).
+#include <Eigen/Core>
+
+#include "network.hpp"
+
+namespace ebnn::mlp {
+
+/// z <- act(z), elementwise.
+template <class Derived>
+void activate(Activation f, Eigen::MatrixBase<Derived>& z) {
+    switch (f) {
+        case Activation::linear: break;
+        case Activation::sigmoid: z.array() = 1.0 / (1.0 + (-z.array()).exp()); break;
+        case Activation::tanh: z.array() = z.array().tanh(); break;
+    }
+}
+
+/// d1 <- act'(z) from a = act(z), written into existing storage.
+template <class DA, class DD>
+void derivative_into(Activation f, const Eigen::MatrixBase<DA>& a, Eigen::MatrixBase<DD>& d1) {
+    switch (f) {
+        case Activation::sigmoid: d1.array() = a.array() * (1.0 - a.array()); break;
+        case Activation::tanh: d1.array() = 1.0 - a.array().square(); break;
+        case Activation::linear: d1.setOnes(); break;
+    }
+}
+
+/// act''(z) from a = act(z) and d1 = act'(z), elementwise for one column.
+inline double second_derivative(Activation f, double a, double d1) {
+    switch (f) {
+        case Activation::sigmoid: return d1 * (1.0 - 2.0 * a);
+        case Activation::tanh: return -2.0 * a * d1;
+        case Activation::linear: break;
+    }
+    return 0.0;
+}
+
+}  // namespace ebnn::mlp

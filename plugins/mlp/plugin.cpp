@@ -1,0 +1,17 @@
+// The plugin entry of `mlp`: factory and embedded parameter schema.
+#include <ebnn_plugin_schema.hpp>
+
+#include "ebnn/plugin.hpp"
+#include "mlp_model.hpp"
+
+namespace {
+
+std::unique_ptr<ebnn::Approximator> create(const ebnn::ApproximatorSpec& spec) {
+    return std::make_unique<ebnn::mlp::MlpApproximator>(spec);
+}
+
+}  // namespace
+
+EBNN_APPROXIMATOR_PLUGIN("mlp", "1.0.0",
+                         "Fully connected network fitted to values and slopes (Tangent-Prop)",
+                         ebnn_plugin_schema::text, create)

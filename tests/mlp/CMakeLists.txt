@@ -1,0 +1,9 @@
+# The mlp plugin: derivatives, exact Tangent-Prop weight gradients, learning
+# with slopes, persistence, parameter errors, determinism and thread safety.
+# The gradient test links the plugin's internals (ebnn_mlp_objects); the rest
+# load ebnn-mlp.so through the registry like any host.
+ebnn_add_test(NAME test_mlp
+  SOURCES derivatives_test.cpp gradient_test.cpp fit_test.cpp persistence_test.cpp
+          params_test.cpp threads_test.cpp
+  LIBS ebnn_mlp_objects)
+add_dependencies(test_mlp ebnn-mlp)

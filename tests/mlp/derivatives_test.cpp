@@ -1,0 +1,69 @@
+// Values, VJPs and full Jacobians of fitted nets (so input and output scaling
+// are active) against central finite differences, over architectures and
+// activations.
+#include <catch2/catch.hpp>
+
+#include "ebnn/error.hpp"
+#include "ebnn/finite_difference.hpp"
+#include "mlp_helpers.hpp"
+
+using namespace mlp_test;
+
+namespace {
+
+struct Arch {
+    Index in, out;
+    std::vector<Index> hidden;
+};
+
+}  // namespace
+
+TEST_CASE("mlp: predictions, VJPs and Jacobians match finite differences") {
+    const std::vector<Arch> archs = {{4, 1, {5}}, {3, 2, {6, 4}}, {3, 2, {}}, {9, 11, {7}}, {2, 5, {3}}};
+    for (const auto& arch : archs)
+        for (const char* hidden : {"sigmoid", "tanh"})
+            for (const char* output : {"linear", "sigmoid"}) {
+                CAPTURE(arch.in, arch.out, arch.hidden.size(), hidden, output);
+                auto model = make(arch.in, arch.out,
+                                  {{"hidden", arch.hidden},
+                                   {"hidden_activation", hidden},
+                                   {"output_activation", output},
+                                   {"init_scale", 2.0},
+                                   {"epochs", 3},
+                                   {"validation_fraction", 0.0}});
+                model->fit(offset_data(arch.in, arch.out, 12, 3));
+                ebnn::Rng rng(11);
+                Matrix X(arch.in, 4);
+                for (Index j = 0; j < X.cols(); ++j) X.col(j) = random_vector(rng, arch.in, 0.0, 6.0);
+                const Matrix Y = model->predict_many(X);
+                for (Index j = 0; j < X.cols(); ++j) {
+                    const Vector x = X.col(j);
+                    const Vector y = model->predict(x);
+                    CHECK(ebnn::relative_error(y, Y.col(j)) < 1e-14);
+
+                    const Matrix J_fd = ebnn::numerical_jacobian(*model, x, 1e-6);
+                    const Matrix J = model->jacobian_at(x);
+                    CHECK(ebnn::relative_error(J, J_fd) < 1e-6);
+                    CHECK(J_fd.norm() > 1e-3);  // the check is not vacuous
+
+                    const Vector v = random_vector(rng, arch.out, -1.0, 1.0);
+                    const Vector g = model->vjp_at(x, v);
+                    CHECK(ebnn::relative_error(g, J_fd.transpose() * v) < 1e-6);
+
+                    Vector y2(arch.out), g2(arch.in);
+                    model->predict_and_vjp(x, v, y2, g2);
+                    CHECK(ebnn::relative_error(y2, y) < 1e-14);
+                    CHECK(ebnn::relative_error(g2, g) < 1e-14);
+                }
+            }
+}
+
+TEST_CASE("mlp: wrong sizes are refused with DimensionError") {
+    auto model = make(3, 2, nlohmann::json::object());
+    CHECK_THROWS_AS(model->predict(Vector::Zero(4)), ebnn::DimensionError);
+    CHECK_THROWS_AS(model->vjp_at(Vector::Zero(3), Vector::Zero(3)), ebnn::DimensionError);
+    Matrix J(2, 2);
+    CHECK_THROWS_AS(model->jacobian(Vector::Zero(3), J), ebnn::DimensionError);
+    ebnn::TrainingSet d = offset_data(2, 2, 5, 1);
+    CHECK_THROWS_AS(model->fit(d), ebnn::DimensionError);
+}
