@@ -1,0 +1,59 @@
+// ebnn-cup: the cup example of paper Section 2 as a runnable tutorial.
+//   ebnn-cup ebl  [--config FILE] [--rules FILE]
+//   ebnn-cup ebnn [--config FILE] [--output DIR]
+//   ebnn-cup all  [--config FILE] [--output DIR]
+#include <iostream>
+#include <optional>
+
+#include <CLI/CLI.hpp>
+
+#include "cup/commands.hpp"
+#include "cup/config.hpp"
+#include "ebnn/error.hpp"
+#include "ebnn/files.hpp"
+
+int main(int argc, char** argv) {
+    using namespace ebnn::cup;
+    namespace fs = std::filesystem;
+    CLI::App app{"ebnn-cup - the cup example (Thrun 1995, Section 2): symbolic EBL and EBNN side by side"};
+    app.require_subcommand(1);
+    std::string config_file = EBNN_CUP_SOURCE_DIR "/cup.json";
+    std::string output;
+    std::string rules;
+    auto add_common = [&](CLI::App* cmd, bool with_output) {
+        cmd->add_option("--config", config_file, "JSON config (schemas/cup.schema.json)")->capture_default_str();
+        if (with_output) cmd->add_option("--output", output, "Results folder (overrides output_dir)");
+    };
+    auto* ebl = app.add_subcommand("ebl", "Symbolic EBL on the Fig. 1(a) examples: explain, analyze, refine");
+    add_common(ebl, false);
+    ebl->add_option("--rules", rules, "Run only this rule file instead of the config's theories");
+    auto* ebnn_cmd = app.add_subcommand("ebnn", "EBNN: the neural explanation chain, then EBNN vs backprop");
+    add_common(ebnn_cmd, true);
+    auto* all = app.add_subcommand("all", "ebl, then ebnn; everything is also written to the results folder");
+    add_common(all, true);
+    CLI11_PARSE(app, argc, argv);
+
+    try {
+        CupConfig config = load_config(config_file);
+        if (!output.empty()) {
+            config.output_dir = output;
+            config.resolved["output_dir"] = output;
+        }
+        if (ebl->parsed()) {
+            run_ebl_command(config, rules.empty() ? std::nullopt : std::optional<fs::path>(rules), std::cout);
+        } else if (ebnn_cmd->parsed()) {
+            run_ebnn_command(config, std::cout);
+        } else {
+            const std::string text = run_ebl_command(config, std::nullopt, std::cout);
+            ebnn::write_file_atomically(config.output_dir / "ebl.txt", text);
+            run_ebnn_command(config, std::cout);
+        }
+    } catch (const ebnn::Error& e) {
+        std::cerr << "ebnn-cup: error: " << e.what() << "\n";
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "ebnn-cup: internal error: " << e.what() << "\n";
+        return 3;
+    }
+    return 0;
+}

@@ -1,0 +1,72 @@
+#pragma once
+// The EBNN half of the tutorial (paper §2.3-2.4, Fig. 5): the target network
+// f learned from n examples by backprop (values only) and by EBNN (values and
+// the explanation's slopes, weighted per example by an arbitration policy),
+// averaged over seeds.
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "cup/config.hpp"
+#include "cup/features.hpp"
+#include "ebnn/arbitration.hpp"
+#include "ebnn/explanation.hpp"
+#include "ebnn/registry.hpp"
+#include "ebnn/training_set.hpp"
+
+namespace ebnn::cup {
+
+struct Metrics {
+    double accuracy = 0.0;  ///< share of test objects classified right (output > 0.5)
+    double rms = 0.0;       ///< RMS error against the 0.8/0.2 code of is_cup
+};
+
+struct TestSet {
+    Matrix inputs;  ///< 10 x n
+    Vector codes;   ///< 0.8 / 0.2
+    std::vector<bool> labels;
+};
+
+TestSet make_test_set(std::uint64_t seed, std::size_t n, double positive_fraction);
+Metrics evaluate(const DifferentiableModel& model, const TestSet& test);
+
+/// Values only: inputs and is_cup codes.
+TrainingSet values_only(const std::vector<CupObject>& objects);
+
+/// EBNN's explain and analyze steps for every example of `data`: slope
+/// target = the derivative of the domain theory's explanation, weight
+/// alpha_i = policy.alpha(delta_i) with delta_i the explanation's error
+/// against the observed label. Returns the mean alpha.
+double add_explanation_slopes(TrainingSet& data, const DomainTheory& theory, const ArbitrationPolicy& policy);
+
+struct Summary {
+    double mean = 0.0;
+    double sd = 0.0;  ///< sample standard deviation over repeats (0 for one)
+};
+
+struct ResultRow {
+    std::string method;  ///< "backprop" or a scenario name
+    std::size_t n = 0;
+    Summary accuracy, rms, alpha;
+};
+
+struct TheoryQuality {
+    std::string theory;  ///< "strong" or "weak"
+    std::size_t examples = 0;
+    Summary accuracy, rms;
+};
+
+struct ExperimentResults {
+    std::vector<ResultRow> rows;  ///< backprop first, then scenarios in config order; n ascending
+    std::vector<TheoryQuality> theories;
+
+    /// The row of `method` at `n`; throws Error when absent.
+    const ResultRow& at(const std::string& method, std::size_t n) const;
+};
+
+/// Runs every repeat: trains the domain theories it needs, then for each n
+/// the backprop and EBNN target nets from identical initial weights and data.
+/// `progress` (may be null) gets one line per repeat.
+ExperimentResults run_experiment(const CupConfig& config, PluginRegistry& registry, std::ostream* progress);
+
+}  // namespace ebnn::cup

@@ -1,0 +1,162 @@
+#include "cup/report.hpp"
+
+#include <unistd.h>
+
+#include <cctype>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "ebnn/files.hpp"
+#include "ebnn/finite_difference.hpp"
+
+namespace ebnn::cup {
+
+namespace fs = std::filesystem;
+
+void print_chain_explanation(std::ostream& out, const NeuralDomainTheory& theory, const LabelledObject& example,
+                             int index) {
+    const Vector x = encode(example.object);
+    Vector v1(1), v2(1), z(2), y(1);
+    theory.f1->predict_one(x, v1);
+    theory.f2->predict_one(x, v2);
+    z << v1[0], v2[0];
+    theory.f3->predict_one(z, y);
+    Vector chain_value(1);
+    theory.chain->predict_one(x, chain_value);
+    Matrix slope(1, kInputCount);
+    theory.chain->jacobian(x, slope);
+    const Matrix numeric = numerical_jacobian(*theory.chain, x);
+
+    out << fmt::format("explanation of Fig. 1(a) example {}: {}  (is_cup? {}, code {:.1f})\n", index,
+                       describe(example.object), example.is_cup ? "yes" : "no", encode(example.is_cup));
+    out << fmt::format("  f1 is_liftable(x)          = {:.3f}   (true concept: {})\n", v1[0],
+                       is_liftable(example.object) ? "yes" : "no");
+    out << fmt::format("  f2 holds_liquid(x)         = {:.3f}   (true concept: {})\n", v2[0],
+                       holds_liquid(example.object) ? "yes" : "no");
+    out << fmt::format("  f3 is_cup(f1(x), f2(x))    = {:.3f}   (the chain gives {:.3f}; delta = {:.3f})\n", y[0],
+                       chain_value[0], std::abs(chain_value[0] - encode(example.is_cup)));
+    Matrix j1(1, kInputCount), j2(1, kInputCount), j3(1, 2);
+    theory.f1->jacobian(x, j1);
+    theory.f2->jacobian(x, j2);
+    theory.f3->jacobian(z, j3);
+    out << fmt::format("  slopes by the chain rule: d is_cup/dx = df3/df1 * df1/dx + df3/df2 * df2/dx,"
+                       " with df3/df1 = {:+.3f}, df3/df2 = {:+.3f}\n",
+                       j3(0, 0), j3(0, 1));
+    out << fmt::format("    {:<18} {:>8} {:>8} {:>12}\n", "feature", "df1/dx", "df2/dx", "d is_cup/dx");
+    for (Index j = 0; j < kInputCount; ++j)
+        out << fmt::format("    {:<18} {:+8.4f} {:+8.4f} {:+12.4f}\n", input_names()[static_cast<std::size_t>(j)],
+                           j1(0, j), j2(0, j), slope(0, j));
+    out << fmt::format("  largest |slope - central finite difference of the chain| = {:.1e}\n",
+                       (slope - numeric).cwiseAbs().maxCoeff());
+}
+
+std::string results_table(const ExperimentResults& results, const CupConfig& config) {
+    std::vector<std::string> methods{"backprop"};
+    for (const auto& s : config.scenarios) methods.push_back(s.name);
+    std::ostringstream t;
+    t << fmt::format("test set: {} objects ({:.0f}% cups); mean over {} repeat(s); acc = accuracy, rms = RMS error "
+                     "vs 0.8/0.2, alpha = mean slope weight\n",
+                     config.test_examples, 100.0 * config.positive_fraction, config.repeats);
+    for (const auto& s : config.scenarios)
+        t << fmt::format("  {:<14} EBNN, {} domain theory, {}\n", s.name, s.theory, s.arbitration.dump());
+    for (const auto& q : results.theories)
+        t << fmt::format("  {} domain theory ({} examples per net): chain alone acc {:.3f}, rms {:.3f}\n", q.theory,
+                         q.examples, q.accuracy.mean, q.rms.mean);
+    t << fmt::format("{:>4} ", "n");
+    for (const auto& m : methods) t << fmt::format("| {:<21}", m);
+    t << "\n" << fmt::format("{:>4} ", "");
+    for (const auto& m : methods) t << (m == "backprop" ? fmt::format("| {:>6} {:>6} {:>7}", "acc", "rms", "")
+                                                        : fmt::format("| {:>6} {:>6} {:>7}", "acc", "rms", "alpha"));
+    t << "\n";
+    for (std::size_t n : config.n_values) {
+        t << fmt::format("{:>4} ", n);
+        for (const auto& m : methods) {
+            const auto& r = results.at(m, n);
+            t << (m == "backprop" ? fmt::format("| {:6.3f} {:6.3f} {:>7}", r.accuracy.mean, r.rms.mean, "")
+                                  : fmt::format("| {:6.3f} {:6.3f} {:7.2f}", r.accuracy.mean, r.rms.mean, r.alpha.mean));
+        }
+        t << "\n";
+    }
+    return t.str();
+}
+
+std::string results_csv(const ExperimentResults& results) {
+    std::string csv = "method,n,accuracy_mean,accuracy_sd,rms_mean,rms_sd,alpha_mean\n";
+    for (const auto& r : results.rows)
+        csv += fmt::format("{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", r.method, r.n, r.accuracy.mean, r.accuracy.sd,
+                           r.rms.mean, r.rms.sd, r.alpha.mean);
+    return csv;
+}
+
+namespace {
+bool on_path(const std::string& program) {
+    const char* path = std::getenv("PATH");
+    if (!path) return false;
+    std::stringstream ss(path);
+    for (std::string dir; std::getline(ss, dir, ':');)
+        if (!dir.empty() && ::access((fs::path(dir) / program).c_str(), X_OK) == 0) return true;
+    return false;
+}
+}  // namespace
+
+bool write_plot(const fs::path& dir, const ExperimentResults& results, const CupConfig& config, std::ostream& log) {
+    std::vector<std::string> methods{"backprop"};
+    for (const auto& s : config.scenarios) methods.push_back(s.name);
+    // gnuplot datablock names are identifiers; scenario names may hold '-'.
+    auto block = [](std::string name) {
+        for (auto& c : name) c = c == '-' ? '_' : c;
+        return "$" + name;
+    };
+    // Self-contained script: the data are inline blocks, so it can be rerun anywhere.
+    std::string gp;
+    for (const auto& m : methods) {
+        gp += block(m) + " << EOD\n";
+        for (std::size_t n : config.n_values) {
+            const auto& r = results.at(m, n);
+            gp += fmt::format("{} {:.6f} {:.6f} {:.6f} {:.6f}\n", n, r.accuracy.mean, r.accuracy.sd, r.rms.mean,
+                              r.rms.sd);
+        }
+        gp += "EOD\n";
+    }
+    gp += fmt::format("set terminal pngcairo size 1100,450 font ',10'\nOUTPUT\n"
+                      "set multiplot layout 1,2 title 'Cup example: backprop vs EBNN (mean over {} repeats)'\n"
+                      "set grid\nset logscale x 2\nset xlabel 'training examples n'\n",
+                      config.repeats);
+    auto plot = [&](const char* ylabel, int column, const char* key) {
+        std::string s = fmt::format("set ylabel '{}'\nset key {}\nplot ", ylabel, key);
+        for (std::size_t k = 0; k < methods.size(); ++k)
+            s += fmt::format("{}{} using 1:{} with linespoints lw 2 title '{}'", k ? ", " : "", block(methods[k]),
+                             column, methods[k]);
+        return s + "\n";
+    };
+    gp += plot("test accuracy", 2, "bottom right");
+    gp += plot("test RMS error", 4, "top right");
+    gp += "unset multiplot\n";
+    const std::string marker = "OUTPUT";
+    std::string shipped = gp, temporary = gp;
+    shipped.replace(shipped.find(marker), marker.size(), "set output 'results.png'");
+    temporary.replace(temporary.find(marker), marker.size(), "set output '.results.png.tmp'");
+    write_file_atomically(dir / "results.gp", shipped);
+    if (!on_path("gnuplot")) {
+        log << "warning: gnuplot is not on the PATH; skipped results.png (the script is "
+            << (dir / "results.gp").string() << ")\n";
+        return false;
+    }
+    // Render under a temporary name, then rename: a reader never sees half a figure.
+    write_file_atomically(dir / ".results.tmp.gp", temporary);
+    const std::string run = "cd '" + dir.string() + "' && gnuplot .results.tmp.gp";
+    const int rc = std::system(run.c_str());
+    fs::remove(dir / ".results.tmp.gp");
+    if (rc != 0) {
+        log << "warning: gnuplot failed (exit status " << rc << "); skipped results.png\n";
+        fs::remove(dir / ".results.png.tmp");
+        return false;
+    }
+    fs::rename(dir / ".results.png.tmp", dir / "results.png");
+    return true;
+}
+
+}  // namespace ebnn::cup
