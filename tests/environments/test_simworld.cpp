@@ -11,7 +11,7 @@
 #include "ebnn/error.hpp"
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
-#include "policies.hpp"
+#include "simworld/policies.hpp"
 
 using nlohmann::json;
 using Catch::Matchers::Contains;
