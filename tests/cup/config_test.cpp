@@ -1,0 +1,56 @@
+// examples/cup configs against schemas/cup.schema.json.
+#include <catch2/catch.hpp>
+
+#include "cup/config.hpp"
+#include "cup_test_support.hpp"
+#include "ebnn/error.hpp"
+
+using namespace ebnn::cup;
+using Catch::Matchers::Contains;
+
+TEST_CASE("the shipped configs validate and resolve their paths") {
+    for (const char* file : {"cup.json", "cup-quick.json"}) {
+        const auto c = load_config(std::string(EBNN_CUP_SOURCE_DIR "/") + file);
+        CHECK(c.rules == std::filesystem::path(EBNN_CUP_SOURCE_DIR) / "cup.rules");
+        CHECK(c.faulty_rules.size() == 2);
+        CHECK(c.scenarios.size() == 3);
+        CHECK(c.domain_theory.network.approximator == "mlp");
+        CHECK(c.resolved.at("ebl").at("rules") == c.rules.string());
+    }
+}
+
+TEST_CASE("defaults come from the schema") {
+    const auto c = test::parse(nlohmann::json::object());
+    CHECK(c.seed == 1);
+    CHECK(c.n_values == std::vector<std::size_t>{2, 4, 6, 8, 12, 16, 24, 32});
+    CHECK(c.positive_fraction == 0.5);
+    CHECK(c.domain_theory.positive_fraction == 0.5);
+    CHECK(c.target_net.approximator == "mlp");
+    CHECK(c.target_net.params == nlohmann::json::object());
+    REQUIRE(c.scenarios.size() == 3);
+    CHECK(c.scenarios[0].arbitration.at("policy") == "lob*");
+    CHECK(c.resolved.at("experiment").at("repeats") == c.repeats);
+}
+
+TEST_CASE("unknown keys and bad values are refused with their JSON path") {
+    auto j = test::small_config();
+    j["experiment"]["repeat"] = 3;
+    CHECK_THROWS_AS(test::parse(j), ebnn::ConfigError);
+    CHECK_THROWS_WITH(test::parse(j), Contains("test config") && Contains("/experiment"));
+
+    j = test::small_config();
+    j["experiment"]["scenarios"][0]["theory"] = "medium";
+    CHECK_THROWS_WITH(test::parse(j), Contains("/experiment/scenarios/0/theory"));
+
+    j = test::small_config();
+    j["experiment"]["scenarios"][1]["arbitration"] = {{"policy", "lob*"}};  // no delta_max
+    CHECK_THROWS_WITH(test::parse(j), Contains("/experiment/scenarios/1/arbitration") && Contains("delta_max"));
+
+    j = test::small_config();
+    j["experiment"]["scenarios"][1]["name"] = "strong-lob";
+    CHECK_THROWS_WITH(test::parse(j), Contains("used twice"));
+
+    j = test::small_config();
+    j["data"]["positive_fraction"] = 1.5;
+    CHECK_THROWS_WITH(test::parse(j), Contains("/data/positive_fraction"));
+}
