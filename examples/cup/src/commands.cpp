@@ -70,7 +70,14 @@ std::string run_ebnn_command(const CupConfig& config, std::ostream& out) {
     Tee tee(out);
     const auto start = std::chrono::steady_clock::now();
     PluginRegistry registry(config.plugin_path);
-    write_file_atomically(config.output_dir / "config.json", config.resolved.dump(2) + "\n");
+    // Refuse bad network parameters before any training; record the plugin's defaults too.
+    nlohmann::json resolved = config.resolved;
+    resolved["domain_theory"]["network"]["params"] = registry.resolve_params(
+        config.domain_theory.network.approximator, config.domain_theory.network.params,
+        "config: at /domain_theory/network/params");
+    resolved["target"]["network"]["params"] = registry.resolve_params(
+        config.target_net.approximator, config.target_net.params, "config: at /target/network/params");
+    write_file_atomically(config.output_dir / "config.json", resolved.dump(2) + "\n");
 
     // One well-trained theory, explained on one example of Fig. 1(a).
     const NeuralDomainTheory theory = train_domain_theory(registry, config.domain_theory, config.strong_examples,

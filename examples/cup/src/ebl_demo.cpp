@@ -8,6 +8,15 @@
 
 namespace ebnn::cup {
 
+namespace {
+void print_indented_proof(std::ostream& out, const ProofNode& proof, const HornTheory& theory) {
+    std::ostringstream tree;
+    print_proof(tree, proof, std::filesystem::path(theory.file()).filename().string());
+    std::istringstream lines(tree.str());
+    for (std::string line; std::getline(lines, line);) out << "    " << line << "\n";
+}
+}  // namespace
+
 EblOutcome run_ebl(const HornTheory& theory, const std::vector<LabelledObject>& examples, std::ostream& out) {
     EblOutcome outcome;
     for (std::size_t i = 0; i < examples.size(); ++i) {
@@ -18,7 +27,7 @@ EblOutcome run_ebl(const HornTheory& theory, const std::vector<LabelledObject>& 
             if (proof) {
                 ++outcome.negatives_proved;
                 out << "  the theory proves is_cup for this NEGATIVE example: it contradicts the data\n";
-                print_proof(out, *proof, std::filesystem::path(theory.file()).filename().string());
+                print_indented_proof(out, *proof, theory);
             } else {
                 out << "  negative example: not explained (nothing to learn)\n";
             }
@@ -32,10 +41,7 @@ EblOutcome run_ebl(const HornTheory& theory, const std::vector<LabelledObject>& 
         }
         ++outcome.explained;
         out << "  explain (proof tree):\n";
-        std::ostringstream tree;
-        print_proof(tree, *proof, std::filesystem::path(theory.file()).filename().string());
-        std::istringstream lines(tree.str());
-        for (std::string line; std::getline(lines, line);) out << "    " << line << "\n";
+        print_indented_proof(out, *proof, theory);
         Rule rule = analyze(*proof);
         out << "  analyze (weakest precondition = the proof's leaves): " << to_string(rule) << "\n";
         std::string dropped;
