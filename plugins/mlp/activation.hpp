@@ -27,14 +27,20 @@ void derivative_into(Activation f, const Eigen::MatrixBase<DA>& a, Eigen::Matrix
     }
 }
 
-/// act''(z) from a = act(z) and d1 = act'(z), elementwise for one column.
-inline double second_derivative(Activation f, double a, double d1) {
+/// dz += act''(z) . R, with act'' from a = act(z) and d1 = act'(z).
+template <class DA, class DD, class DR, class DZ>
+void add_second_derivative_term(Activation f, const Eigen::MatrixBase<DA>& a,
+                                const Eigen::MatrixBase<DD>& d1, const Eigen::MatrixBase<DR>& R,
+                                Eigen::MatrixBase<DZ>&& dz) {
     switch (f) {
-        case Activation::sigmoid: return d1 * (1.0 - 2.0 * a);
-        case Activation::tanh: return -2.0 * a * d1;
+        case Activation::sigmoid:  // s'' = s' (1 - 2 s)
+            dz.array() += d1.array() * (1.0 - 2.0 * a.array()) * R.array();
+            break;
+        case Activation::tanh:  // t'' = -2 t t'
+            dz.array() -= 2.0 * a.array() * d1.array() * R.array();
+            break;
         case Activation::linear: break;
     }
-    return 0.0;
 }
 
 }  // namespace ebnn::mlp

@@ -4,6 +4,20 @@
 #include "ebnn/error.hpp"
 
 namespace ebnn::mlp {
+namespace {
+
+// Layouts. A layer's tangents of the m slope examples form one h x (in * m)
+// matrix, block i (h x in) belonging to example i. Its "slice" j is the
+// h x m matrix of column j of every block (outer stride h * in): operating
+// slice by slice treats all examples at once, with contiguous inner loops.
+using MapM = Eigen::Map<Matrix>;
+using Slice = Eigen::Map<Matrix, 0, Eigen::OuterStride<>>;
+
+Slice slice(double* base, Index h, Index in, Index m, Index j) {
+    return {base + h * j, h, m, Eigen::OuterStride<>(h * in)};
+}
+
+}  // namespace
 
 void GradientWorkspace::reserve(const Network& net, Index capacity, bool with_slopes) {
     const int L = net.num_layers();
@@ -16,16 +30,20 @@ void GradientWorkspace::reserve(const Network& net, Index capacity, bool with_sl
         act_[l].resize(net.sizes()[l + 1], capacity);
         d1_[l].resize(net.sizes()[l + 1], capacity);
     }
-    for (auto& d : delta_) d.resize(w, capacity);
+    for (auto& d : delta_) d.resize(w * capacity);
     const Index tangent_cols = with_slopes ? in * capacity : 0;
     zdot_.resize(L);
     adot_.resize(L);
     for (int l = 0; l < L; ++l) {
-        zdot_[l].resize(net.sizes()[l + 1], tangent_cols);
+        // Zd is kept only where act'' needs it: non-linear layers past the first
+        // (Zd_1 = W_1 for every example).
+        const bool keep_zdot = l > 0 && net.activation(l) != Activation::linear;
+        zdot_[l].resize(net.sizes()[l + 1], keep_zdot ? tangent_cols : 0);
         adot_[l].resize(net.sizes()[l + 1], tangent_cols);
     }
-    for (auto& g : gbar_) g.resize(w, tangent_cols);
-    rowsum_.resize(w);
+    for (auto& g : gbar_) g.resize(w * tangent_cols);
+    rowsum_.resize(w, with_slopes ? capacity : 0);
+    ones_ = Vector::Ones(with_slopes ? capacity : 0);
 }
 
 Losses batch_loss(const Network& net, const Batch& batch, GradientWorkspace& ws, Vector* grad) {
@@ -35,7 +53,8 @@ Losses batch_loss(const Network& net, const Batch& batch, GradientWorkspace& ws,
     const Index in = net.input_dim(), out = net.output_dim();
     const Index mi = in * m;
     const auto& sizes = net.sizes();
-    if (B > ws.capacity() || (m > 0 && !ws.with_slopes()) || m > B || batch.alpha.size() != m)
+    if (B > ws.capacity() || (m > 0 && !ws.with_slopes()) || m > B || batch.alpha.size() != m ||
+        (m > 0 && batch.S.rows() != in * out))
         throw Error("mlp: batch does not fit its workspace");
     Losses losses;
 
@@ -51,31 +70,38 @@ Losses batch_loss(const Network& net, const Batch& batch, GradientWorkspace& ws,
     forward_layer(0, batch.X);
     for (int l = 1; l < L; ++l) forward_layer(l, ws.act_[l - 1].leftCols(B));
 
-    // Input tangents of the slope examples, one in-column block per example.
+    // Input tangents of the slope examples: Ad_1 = act'(z_1) . W_1, then
+    // Zd_l = W_l Ad_{l-1} (one product for all examples), Ad_l = act'(z_l) . Zd_l.
     for (int l = 0; l < L && m > 0; ++l) {
-        auto zd = ws.zdot_[l].leftCols(mi);
-        auto ad = ws.adot_[l].leftCols(mi);
-        if (l == 0)
-            for (Index i = 0; i < m; ++i) zd.middleCols(i * in, in) = net.weight(0);
-        else
-            zd.noalias() = net.weight(l) * ws.adot_[l - 1].leftCols(mi);
-        for (Index i = 0; i < m; ++i)
-            ad.middleCols(i * in, in) =
-                (zd.middleCols(i * in, in).array().colwise() * ws.d1_[l].col(i).array()).matrix();
+        const Index h = sizes[l + 1];
+        double* ad = ws.adot_[l].data();
+        const auto d1 = ws.d1_[l].leftCols(m).array();
+        if (l == 0) {
+            for (Index j = 0; j < in; ++j)
+                slice(ad, h, in, m, j) = (d1.colwise() * net.weight(0).col(j).array()).matrix();
+            continue;
+        }
+        const bool linear = net.activation(l) == Activation::linear;
+        MapM zd(linear ? ad : ws.zdot_[l].data(), h, mi);  // after a linear layer Ad = Zd
+        zd.noalias() = net.weight(l) * ws.adot_[l - 1].leftCols(mi);
+        if (!linear)
+            for (Index j = 0; j < in; ++j)
+                slice(ad, h, in, m, j) = (slice(zd.data(), h, in, m, j).array() * d1).matrix();
     }
 
     // Residuals; their gradients seed the two backward passes.
-    auto dA = ws.delta_[0].topRows(out).leftCols(B);
+    MapM dA(ws.delta_[0].data(), out, B);
     dA = ws.act_[L - 1].leftCols(B) - batch.Y;
     losses.value = dA.squaredNorm();
     dA *= 2.0;
-    auto G = ws.gbar_[0].topRows(out).leftCols(mi);
-    for (Index i = 0; i < m; ++i) {
-        const Eigen::Map<const Matrix> S(batch.S.col(i).data(), out, in);
-        auto Gi = G.middleCols(i * in, in);
-        Gi = ws.adot_[L - 1].middleCols(i * in, in) - S;
-        losses.slope += batch.alpha[i] * Gi.squaredNorm();
-        Gi *= 2.0 * batch.alpha[i];
+    // Block i of the output tangents, flattened, is column i of S's layout.
+    MapM G(ws.gbar_[0].data(), out * in, m);
+    if (m > 0) {
+        G = MapM(ws.adot_[L - 1].data(), out * in, m) - batch.S;
+        for (Index i = 0; i < m; ++i) {
+            losses.slope += batch.alpha[i] * G.col(i).squaredNorm();
+            G.col(i) *= 2.0 * batch.alpha[i];
+        }
     }
     if (!grad) return losses;
 
@@ -85,30 +111,35 @@ Losses batch_loss(const Network& net, const Batch& batch, GradientWorkspace& ws,
         const Activation f = net.activation(l);
         auto gW = net.weight_in(grad->data(), l);
         auto gb = net.bias_in(grad->data(), l);
-        auto dz = ws.delta_[dc].topRows(h).leftCols(B);
+        MapM dz(ws.delta_[dc].data(), h, B);
         dz.array() *= ws.d1_[l].leftCols(B).array();
         if (m > 0) {
-            auto Gl = ws.gbar_[gc].topRows(h).leftCols(mi);
+            double* g = ws.gbar_[gc].data();  // dLoss/dAd_l, h x (in * m)
             if (f != Activation::linear) {
-                // dLoss/d act'(z) = rowsum(Gbar . Zd), entering dz through act''.
-                auto r = ws.rowsum_.head(h);
-                for (Index i = 0; i < m; ++i) {
-                    r = (Gl.middleCols(i * in, in).array() *
-                         ws.zdot_[l].middleCols(i * in, in).array())
-                            .rowwise()
-                            .sum()
-                            .matrix();
-                    for (Index k = 0; k < h; ++k)
-                        dz(k, i) += second_derivative(f, ws.act_[l](k, i), ws.d1_[l](k, i)) * r[k];
+                // dLoss/d act'(z_l) = R, R_i = rowsum(Gbar_i . Zd_i); it enters
+                // dz through act''. Then Gbar <- act'(z_l) . Gbar = dLoss/dZd_l.
+                auto R = ws.rowsum_.topLeftCorner(h, m);
+                R.setZero();
+                const auto d1 = ws.d1_[l].leftCols(m).array();
+                for (Index j = 0; j < in; ++j) {
+                    auto Gj = slice(g, h, in, m, j);
+                    if (l == 0)
+                        R.array() += Gj.array().colwise() * net.weight(0).col(j).array();
+                    else
+                        R.array() += Gj.array() * slice(ws.zdot_[l].data(), h, in, m, j).array();
+                    Gj.array() *= d1;
                 }
-                for (Index i = 0; i < m; ++i)
-                    Gl.middleCols(i * in, in).array().colwise() *= ws.d1_[l].col(i).array();
+                add_second_derivative_term(f, ws.act_[l].leftCols(m), ws.d1_[l].leftCols(m), R,
+                                           dz.leftCols(m));
             }
             if (l == 0) {
-                for (Index i = 0; i < m; ++i) gW += Gl.middleCols(i * in, in);
+                // Zd_1 = W_1 for every example: dLoss/dW_1 gains the sum of the blocks.
+                Eigen::Map<Vector>(gW.data(), h * in).noalias() +=
+                    MapM(g, h * in, m) * ws.ones_.head(m);
             } else {
+                const MapM Gl(g, h, mi);
                 gW.noalias() += Gl * ws.adot_[l - 1].leftCols(mi).transpose();
-                auto Gn = ws.gbar_[1 - gc].topRows(sizes[l]).leftCols(mi);
+                MapM Gn(ws.gbar_[1 - gc].data(), sizes[l], mi);
                 Gn.noalias() = net.weight(l).transpose() * Gl;
                 gc = 1 - gc;
             }
@@ -119,7 +150,7 @@ Losses batch_loss(const Network& net, const Batch& batch, GradientWorkspace& ws,
             gW.noalias() += dz * ws.act_[l - 1].leftCols(B).transpose();
         gb += dz.rowwise().sum();
         if (l > 0) {
-            auto dn = ws.delta_[1 - dc].topRows(sizes[l]).leftCols(B);
+            MapM dn(ws.delta_[1 - dc].data(), sizes[l], B);
             dn.noalias() = net.weight(l).transpose() * dz;
             dc = 1 - dc;
         }

@@ -36,10 +36,11 @@ private:
     Index capacity_ = 0;
     bool with_slopes_ = false;
     std::vector<Matrix> act_, d1_;        // a_{l+1}, act'(z_{l+1}): h x capacity
-    Matrix delta_[2];                     // value backprop, max_width x capacity
+    Vector delta_[2];                     // value backprop, max_width * capacity
     std::vector<Matrix> zdot_, adot_;     // Zd_{l+1}, Ad_{l+1}: h x (input * capacity)
-    Matrix gbar_[2];                      // slope backprop, max_width x (input * capacity)
-    Vector rowsum_;                       // max_width
+    Vector gbar_[2];                      // slope backprop, max_width * input * capacity
+    Matrix rowsum_;                       // max_width x capacity
+    Vector ones_;                         // capacity
 };
 
 /// Losses of `batch` (B <= ws.capacity(); slopes need ws.with_slopes()). With

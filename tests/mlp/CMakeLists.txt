@@ -4,6 +4,10 @@
 # load ebnn-mlp.so through the registry like any host.
 ebnn_add_test(NAME test_mlp
   SOURCES derivatives_test.cpp gradient_test.cpp fit_test.cpp persistence_test.cpp
-          params_test.cpp threads_test.cpp
+          params_test.cpp threads_test.cpp conformance_test.cpp
   LIBS ebnn_mlp_objects)
 add_dependencies(test_mlp ebnn-mlp)
+
+# Its own executable: it replaces malloc to count allocations.
+ebnn_add_test(NAME test_mlp_alloc SOURCES alloc_test.cpp LIBS ebnn_mlp_objects)
+add_dependencies(test_mlp_alloc ebnn-mlp)

@@ -1,0 +1,96 @@
+// No heap allocation on the hot paths: prediction, VJP and Jacobian of a
+// loaded model, and one gradient step of the learner. Counts calls into
+// malloc by replacing it for this executable (glibc supports replacing the
+// malloc family; the plugin's calls bind to these definitions too).
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <cstddef>
+
+#include "mlp_helpers.hpp"
+#include "optimizer.hpp"
+#include "slope_gradient.hpp"
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+}
+
+namespace {
+std::atomic<long> allocations{0};
+}
+
+extern "C" {
+void* malloc(std::size_t n) {
+    allocations.fetch_add(1, std::memory_order_relaxed);
+    return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t size) {
+    allocations.fetch_add(1, std::memory_order_relaxed);
+    return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t n) {
+    allocations.fetch_add(1, std::memory_order_relaxed);
+    return __libc_realloc(p, n);
+}
+void* memalign(std::size_t alignment, std::size_t n) {
+    allocations.fetch_add(1, std::memory_order_relaxed);
+    return __libc_memalign(alignment, n);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t n) { return memalign(alignment, n); }
+int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
+    *out = memalign(alignment, n);
+    return *out ? 0 : 12;  // ENOMEM
+}
+void free(void* p) { __libc_free(p); }
+}
+
+using namespace mlp_test;
+
+TEST_CASE("mlp: const methods and gradient steps do not allocate") {
+    auto model = make(6, 3, {{"hidden", {7, 5}}, {"epochs", 5}});
+    const long before_fit = allocations.load();
+    model->fit(offset_data(6, 3, 20, 2));
+    REQUIRE(allocations.load() > before_fit);  // the counter sees the plugin's allocations
+
+    ebnn::Rng rng(1);
+    const Vector x = random_vector(rng, 6, 0.0, 6.0), v = random_vector(rng, 3, -1.0, 1.0);
+    Matrix X(6, 16), Y(3, 16), J(3, 6), J2(3, 6);
+    for (Index j = 0; j < X.cols(); ++j) X.col(j) = random_vector(rng, 6, 0.0, 6.0);
+    Vector y(3), g(6);
+    auto hot_path = [&] {
+        model->predict_batch(X, Y);
+        model->predict_one(x, y);
+        model->vjp(x, v, g);
+        model->predict_and_vjp(x, v, y, g);
+        model->jacobian(x, J);
+    };
+    hot_path();  // grows this thread's scratch once
+    const long start = allocations.load();
+    for (int repeat = 0; repeat < 10; ++repeat) hot_path();
+    CHECK(allocations.load() - start == 0);
+
+    // One learner step: loss and gradient of a batch with slopes, optimizer update.
+    ebnn::mlp::Network net({6, 7, 5, 3}, ebnn::mlp::Activation::tanh, ebnn::mlp::Activation::linear);
+    net.initialize(rng, 1.0);
+    const Index B = 8;
+    Matrix Xb(6, B), Yb(3, B), S(18, B);
+    Xb.setConstant(0.3);
+    Yb.setConstant(0.1);
+    S.setConstant(-0.2);
+    const Vector alpha = Vector::Constant(5, 0.5);
+    ebnn::mlp::GradientWorkspace ws;
+    ws.reserve(net, B, true);
+    Vector grad = Vector::Zero(net.num_parameters());
+    auto opt = ebnn::mlp::make_optimizer({}, net.num_parameters());
+    const long start_step = allocations.load();
+    for (int repeat = 0; repeat < 10; ++repeat) {
+        grad.setZero();
+        ebnn::mlp::batch_loss(net, {Xb, Yb, S.leftCols(5), alpha}, ws, &grad);
+        opt->step(net.parameters(), grad);
+    }
+    CHECK(allocations.load() - start_step == 0);
+}
