@@ -20,6 +20,7 @@ struct RunArgs {
     int threads = 0;
     std::vector<std::uint64_t> seeds;
     bool quiet = false;
+    bool check = false;
 };
 
 const CommandRegistration registration{"run", [](CLI::App& app, const GlobalOptions& global) {
@@ -33,9 +34,17 @@ const CommandRegistration registration{"run", [](CLI::App& app, const GlobalOpti
         ->check(CLI::Range(1, 256));
     cmd->add_option("--seeds", args->seeds, "Run seeds, replacing the config's 'seeds'")->delimiter(',');
     cmd->add_flag("--quiet,-q", args->quiet, "No per-episode progress; only the final summary");
+    cmd->add_flag("--check", args->check, "Only validate the config (and its plugins) and print it resolved");
     return std::function<int()>([args, &global] {
         PluginRegistry registry(global.plugin_path);
         const auto config = experiment::load_experiment(args->config, registry);
+        if (args->check) {
+            std::cout << config.resolved.dump(2) << "\n"
+                      << fmt::format("{}: valid; {} variant(s), environment with {} observations and {} actions\n",
+                                     args->config, config.variants.size(), config.observation_dim,
+                                     config.action_count);
+            return 0;
+        }
         experiment::RunOptions options;
         options.out_dir = args->out.empty() ? std::filesystem::path("runs") / config.name : std::filesystem::path(args->out);
         options.threads = args->threads;

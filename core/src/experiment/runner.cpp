@@ -44,9 +44,12 @@ rl::LearnerSettings learner_settings(const json& l) {
     rl::LearnerSettings s;
     s.td.gamma = l.at("gamma").get<double>();
     s.td.lambda = l.at("lambda").get<double>();
+    s.slope_clip = l.at("slope_clip").get<double>();
     s.max_steps = l.at("max_steps").get<int>();
     s.delta_mode = l.at("delta") == "chain" ? rl::DeltaMode::chain : rl::DeltaMode::step;
     s.success_reward = l.at("success_reward").get<double>();
+    s.q_min = l.at("q_bounds").at(0).get<double>();
+    s.q_max = l.at("q_bounds").at(1).get<double>();
     s.exploration = rl::ExplorationSettings::from_json(l.at("exploration"));
     return s;
 }

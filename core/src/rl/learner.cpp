@@ -72,6 +72,7 @@ Learner::Learner(Environment& env, QFunction q, std::shared_ptr<const ActionMode
                              std::to_string(env_.action_count()) + " actions and observations of size " +
                              std::to_string(env_.observation_dim()));
     if (settings_.max_steps < 1) throw ConfigError("max_steps must be at least 1");
+    q_.set_bounds(settings_.q_min, settings_.q_max);
     use_slopes_ = models_ != nullptr && q_.supports_slopes();
 }
 
@@ -145,6 +146,8 @@ ReplayStats Learner::replay() {
             set.targets(0, i) = y[t];
             if (use_slopes_) {
                 set.slopes.col(i) = g.col(t);
+                if (const double norm = g.col(t).norm(); settings_.slope_clip > 0.0 && norm > settings_.slope_clip)
+                    set.slopes.col(i) *= settings_.slope_clip / norm;
                 set.slope_weights[i] = arbitration_.alpha(delta[t]);
                 alpha_sum += set.slope_weights[i];
             }

@@ -1,5 +1,6 @@
 #include "ebnn/rl/q_function.hpp"
 
+#include <cmath>
 #include <string>
 
 #include "ebnn/error.hpp"
@@ -58,8 +59,14 @@ void QFunction::values(ConstMatrixRef S, MatrixRef Q) const {
             continue;
         }
         models_[static_cast<std::size_t>(a)]->predict_batch(S, row);
-        Q.row(a) = value_scale_ * row;
+        Q.row(a) = (value_scale_ * row).cwiseMax(lo_).cwiseMin(hi_);
     }
+}
+
+void QFunction::set_bounds(double lo, double hi) {
+    if (!(lo < hi)) throw ConfigError("Q bounds must satisfy lo < hi");
+    lo_ = lo;
+    hi_ = hi;
 }
 
 void QFunction::gradient(int action, ConstVectorRef s, VectorRef out) const {
@@ -67,8 +74,18 @@ void QFunction::gradient(int action, ConstVectorRef s, VectorRef out) const {
         out.setZero();
         return;
     }
+    const auto& model = *models_[static_cast<std::size_t>(action)];
+    if (std::isfinite(lo_) || std::isfinite(hi_)) {
+        Vector y(1);
+        model.predict_one(s, y);
+        const double v = value_scale_ * y[0];
+        if (v < lo_ || v > hi_) {
+            out.setZero();
+            return;
+        }
+    }
     const Vector one = Vector::Constant(1, value_scale_);
-    models_[static_cast<std::size_t>(action)]->vjp(s, one, out);
+    model.vjp(s, one, out);
 }
 
 FitReport QFunction::fit(int action, TrainingSet data) {

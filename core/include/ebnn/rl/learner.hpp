@@ -21,6 +21,8 @@ struct LearnerSettings {
     DeltaMode delta_mode = DeltaMode::step;
     ExplorationSettings exploration;
     double success_reward = 0.0;  ///< a terminal step with reward > this is a success
+    double slope_clip = 0.0;  ///< > 0: target slopes longer than this are scaled down to it
+    double q_min = -100.0, q_max = 100.0;  ///< QFunction::set_bounds (the pay-off range)
 };
 
 struct EpisodeOutcome {

@@ -5,6 +5,7 @@
 // The approximators see values and slopes divided by value_scale (pay-offs
 // are +-100, approximators are happier near unit scale); everything this
 // class returns is in reward units.
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -26,9 +27,16 @@ public:
     bool fitted(int action) const { return fitted_[static_cast<std::size_t>(action)]; }
     bool supports_slopes() const;
 
+    /// Clamp every value to [lo, hi]: the range the true Q can take (with
+    /// pay-offs of +-100 only at the end, |Q| <= 100). Where a value is
+    /// clamped its gradient is 0, so values and slopes stay one function. It
+    /// keeps an approximator that extrapolates with slopes (Taylor) from
+    /// feeding runaway values back into the targets. Default: no bounds.
+    void set_bounds(double lo, double hi);
+
     /// Q (action_count x n) for the states S (obs_dim x n).
     void values(ConstMatrixRef S, MatrixRef Q) const;
-    /// out = d Q(s, a) / d s (zero before the first fit).
+    /// out = d Q(s, a) / d s (zero before the first fit and where clamped).
     void gradient(int action, ConstVectorRef s, VectorRef out) const;
 
     /// Fit Q_a to `data` given in reward units (values 1 x n, slopes 1*obs x n).
@@ -41,6 +49,8 @@ private:
     std::vector<bool> fitted_;
     Index obs_dim_ = 0;
     double value_scale_ = 1.0;
+    double lo_ = -std::numeric_limits<double>::infinity();
+    double hi_ = std::numeric_limits<double>::infinity();
 };
 
 /// argmax_a of column `col` of a Q matrix; ties go to the lowest index.
