@@ -90,7 +90,13 @@ void MlpApproximator::predict_batch(ConstMatrixRef X, MatrixRef Y) const {
     if (X.rows() != input_dim() || Y.rows() != output_dim() || Y.cols() != X.cols())
         throw DimensionError("mlp: predict_batch expects " + std::to_string(input_dim()) +
                              " x n inputs and " + std::to_string(output_dim()) + " x n outputs");
-    folded_.forward(X, Y, thread_scratch(folded_.forward_scratch(X.cols())));
+    // In chunks, so a huge batch does not leave a huge scratch buffer behind.
+    constexpr Index kChunk = 256;
+    double* scratch = thread_scratch(folded_.forward_scratch(std::min(kChunk, X.cols())));
+    for (Index c = 0; c < X.cols(); c += kChunk) {
+        const Index n = std::min(kChunk, X.cols() - c);
+        folded_.forward(X.middleCols(c, n), Y.middleCols(c, n), scratch);
+    }
 }
 
 void MlpApproximator::predict_one(ConstVectorRef x, VectorRef y) const {
@@ -167,10 +173,29 @@ FitReport MlpApproximator::fit(const TrainingSet& data) {
     Network candidate = options_.warm_start ? rescale(net_, scaler_, scaler) : initial_;
     const FitReport report = train(candidate, d, training, validation, options_.training, shuffle_rng_);
     Network folded = rescale(candidate, scaler, Scaler::identity(in, out));
+    FitReport result = report;
+    {
+        // Report in the caller's units (comparable across plugins): the folded
+        // network on the unscaled examples. Early stopping used the standardised loss.
+        ScaledData raw;
+        raw.X = data.inputs;
+        raw.Y = data.targets;
+        if (slopes) {
+            raw.S = data.slopes;
+            raw.alpha = data.slope_weights;
+        }
+        const Losses t = mean_losses(folded, raw, training);
+        result.value_loss = t.value;
+        result.slope_loss = t.slope;
+        if (!validation.empty()) {
+            const Losses v = mean_losses(folded, raw, validation);
+            result.validation_loss = v.value + v.slope;
+        }
+    }
     net_ = std::move(candidate);
     scaler_ = scaler;
     folded_ = std::move(folded);
-    return report;
+    return result;
 }
 
 void MlpApproximator::save(std::ostream& out) const {

@@ -76,6 +76,16 @@ void require_finite(double loss, int epoch, const char* what) {
 
 }  // namespace
 
+Losses mean_losses(const Network& net, const ScaledData& data, const std::vector<Index>& idx) {
+    if (idx.empty()) return {};
+    const Index capacity = std::min<Index>(256, static_cast<Index>(idx.size()));
+    GradientWorkspace ws;
+    ws.reserve(net, capacity, data.has_slopes());
+    Gather gather;
+    gather.reserve(data, capacity);
+    return evaluate(net, data, idx, gather, ws);
+}
+
 FitReport train(Network& net, const ScaledData& data, const std::vector<Index>& train_idx,
                 const std::vector<Index>& validation, const TrainOptions& options, Rng& shuffle) {
     FitReport report;

@@ -7,6 +7,7 @@
 #include "ebnn/random.hpp"
 #include "network.hpp"
 #include "optimizer.hpp"
+#include "slope_gradient.hpp"
 
 namespace ebnn::mlp {
 
@@ -25,10 +26,13 @@ struct TrainOptions {
     int patience = 50;
 };
 
+/// Mean value and slope losses of `net` over the examples `idx` of `data`.
+Losses mean_losses(const Network& net, const ScaledData& data, const std::vector<Index>& idx);
+
 /// Trains `net` on the examples `train` of `data`, stopping early on the
 /// examples `validation` (none: every epoch runs, validation_loss is NaN).
-/// Reported losses are means over the training examples after the last
-/// (or restored best) epoch. Throws NumericalError on a NaN/inf loss.
+/// Reported losses are means, in the units of `data`, after the last (or the
+/// restored best) epoch. Throws NumericalError on a NaN/inf loss.
 FitReport train(Network& net, const ScaledData& data, const std::vector<Index>& train,
                 const std::vector<Index>& validation, const TrainOptions& options, Rng& shuffle);
 

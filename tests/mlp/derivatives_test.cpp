@@ -67,3 +67,16 @@ TEST_CASE("mlp: wrong sizes are refused with DimensionError") {
     ebnn::TrainingSet d = offset_data(2, 2, 5, 1);
     CHECK_THROWS_AS(model->fit(d), ebnn::DimensionError);
 }
+
+TEST_CASE("mlp: large batches (predicted in chunks) equal one-by-one predictions") {
+    auto model = make(3, 2, {{"hidden", {4}}, {"epochs", 2}});
+    model->fit(offset_data(3, 2, 12, 5));
+    ebnn::Rng rng(9);
+    Matrix X(3, 600);
+    for (Index j = 0; j < X.cols(); ++j) X.col(j) = random_vector(rng, 3, 0.0, 6.0);
+    const Matrix Y = model->predict_many(X);
+    double worst = 0;
+    for (Index j = 0; j < X.cols(); ++j)
+        worst = std::max(worst, ebnn::relative_error(model->predict(X.col(j)), Y.col(j)));
+    CHECK(worst < 1e-14);
+}

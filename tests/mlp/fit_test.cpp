@@ -157,3 +157,23 @@ TEST_CASE("mlp: the same seed gives identical weights, another seed others") {
     CHECK((a->predict_many(X).array() == b->predict_many(X).array()).all());
     CHECK((a->predict_many(X).array() != c->predict_many(X).array()).any());
 }
+
+TEST_CASE("mlp: reported losses are means in the caller's units") {
+    auto model = make(2, 2, {{"epochs", 30}, {"validation_fraction", 0.0}});
+    ebnn::TrainingSet d = offset_data(2, 2, 16, 3);
+    d.targets *= 50.0;  // far from standardised
+    d.allocate_slopes();
+    for (Index j = 0; j < d.size(); ++j) {
+        d.slopes.col(j) << 1.0, -2.0, 0.5, 3.0;
+        d.slope_weights[j] = j % 2 ? 0.25 : 0.0;
+    }
+    const auto r = model->fit(d);
+    double value = 0, slope = 0;
+    for (Index j = 0; j < d.size(); ++j) {
+        value += (model->predict(d.inputs.col(j)) - d.targets.col(j)).squaredNorm();
+        slope += d.slope_weights[j] * (model->jacobian_at(d.inputs.col(j)) - d.slope(j)).squaredNorm();
+    }
+    CHECK(r.value_loss == Approx(value / d.size()).epsilon(1e-9));
+    CHECK(r.slope_loss == Approx(slope / d.size()).epsilon(1e-9));
+    CHECK(r.slope_loss > 0);
+}
