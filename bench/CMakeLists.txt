@@ -8,3 +8,15 @@ set_target_properties(ebnn-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BI
 if(TARGET ebnn-mlp)
   add_dependencies(ebnn-bench ebnn-mlp)
 endif()
+
+# Smoke tests (not timings): the bench runs end to end on a tiny budget, and a
+# bad cases file is refused with its JSON path.
+if(EBNN_BUILD_TESTS)
+  add_test(NAME bench_smoke
+    COMMAND ebnn-bench --seconds 0.001 --filter sim-q/16/ --csv "${CMAKE_CURRENT_BINARY_DIR}/smoke.csv")
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/bad-cases.json" "{\"nets\": [{\"name\": \"x\", \"input\": 0}]}")
+  add_test(NAME bench_bad_cases
+    COMMAND ebnn-bench --cases "${CMAKE_CURRENT_BINARY_DIR}/bad-cases.json")
+  set_tests_properties(bench_bad_cases PROPERTIES
+    PASS_REGULAR_EXPRESSION "bad-cases.json: /nets/0: missing \"hidden\"|/nets/0/input: expected a positive integer")
+endif()
