@@ -52,7 +52,9 @@ bool QFunction::supports_slopes() const {
 void QFunction::values(ConstMatrixRef S, MatrixRef Q) const {
     if (S.rows() != obs_dim_ || Q.rows() != action_count() || Q.cols() != S.cols())
         throw DimensionError("QFunction::values: shapes do not fit");
-    Matrix row(1, S.cols());
+    thread_local Matrix buffer;  // scratch: grows, never shrinks, so calls do not allocate
+    if (buffer.cols() < S.cols()) buffer.resize(1, S.cols());
+    auto row = buffer.leftCols(S.cols());
     for (int a = 0; a < action_count(); ++a) {
         if (!fitted(a)) {
             Q.row(a).setZero();
@@ -76,7 +78,7 @@ void QFunction::gradient(int action, ConstVectorRef s, VectorRef out) const {
     }
     const auto& model = *models_[static_cast<std::size_t>(action)];
     if (std::isfinite(lo_) || std::isfinite(hi_)) {
-        Vector y(1);
+        Eigen::Matrix<double, 1, 1> y;
         model.predict_one(s, y);
         const double v = value_scale_ * y[0];
         if (v < lo_ || v > hi_) {
@@ -84,7 +86,7 @@ void QFunction::gradient(int action, ConstVectorRef s, VectorRef out) const {
             return;
         }
     }
-    const Vector one = Vector::Constant(1, value_scale_);
+    const Eigen::Matrix<double, 1, 1> one(value_scale_);
     model.vjp(s, one, out);
 }
 
