@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# Plots the tables of summarize.sh with gnuplot (pngcairo):
+# fig13.png ... fig17.png and xavier.png, written next to the tables.
+#
+#   plot.sh RESULTS_DIR [TITLE_SUFFIX]
+set -euo pipefail
+dir=${1:?usage: plot.sh RESULTS_DIR [TITLE_SUFFIX]}
+tag=${2:-}
+command -v gnuplot > /dev/null || { echo "plot.sh: gnuplot not found; tables are in $dir" >&2; exit 1; }
+cd "$dir"
+ncols() { head -1 "$1" | awk -F, '{ print NF }'; }
+term="set terminal pngcairo size 900,600 noenhanced font 'Sans,11'
+set datafile separator ','
+set key autotitle columnhead"
+
+if [[ -f fig13-runs.csv ]]; then
+    n=$(ncols fig13-runs.csv)
+    gnuplot <<EOF
+        $term
+        set output 'fig13.png'
+        set title 'Fig. 13: EBNN (LOB*) vs induction, domain theory of 8192 examples/action $tag'
+        set xlabel 'episode'; set ylabel 'test success (20 starts)'; set yrange [0:1]; set key bottom right
+        plot for [i=2:$((1 + (n - 1) / 2))] 'fig13-runs.csv' using 1:i with lines lw 1 lc 'black' title columnhead(i), \\
+             for [i=$((2 + (n - 1) / 2)):$n] 'fig13-runs.csv' using 1:i with lines lw 1 lc 'gray' title columnhead(i), \\
+             'fig13.csv' using 1:2 with lines dt 2 lw 3 lc 'black' title ('mean '.columnhead(2)), \\
+             '' using 1:3 with lines dt 2 lw 3 lc 'gray' title ('mean '.columnhead(3))
+EOF
+fi
+if [[ -f fig14.csv ]]; then
+    gnuplot <<EOF
+        $term
+        set output 'fig14.png'
+        set title 'Fig. 14: domain theory test RMS vs training set size $tag'
+        set xlabel 'training examples per action model'; set ylabel 'RMS error (test set)'; set logscale x; set grid
+        plot 'fig14.csv' using 1:2 with linespoints lw 2 pt 7 notitle
+EOF
+fi
+for fig in fig15 fig17; do
+    [[ -f $fig-smoothed.csv ]] || continue
+    n=$(ncols $fig-smoothed.csv)
+    what=$([[ $fig == fig15 ]] && echo 'EBNN with LOB*' || echo 'EBNN with static alpha = 1')
+    gnuplot <<EOF
+        $term
+        set output '$fig.png'
+        set title 'Fig. ${fig#fig}: $what per domain theory vs induction (window-averaged) $tag'
+        set xlabel 'episode'; set ylabel 'test success (mean of runs)'; set yrange [0:1]; set key bottom right
+        plot '$fig-smoothed.csv' using 1:2 with lines lw 6 lc rgb '#aaaaaa' title columnhead(2), \\
+             for [i=3:$n] '' using 1:i with lines lw 2 lc (i - 2) title columnhead(i)
+EOF
+done
+if [[ -f fig16.csv ]]; then
+    n=$(ncols fig16.csv)
+    static=$([[ -f fig16-static-alpha.csv ]] && echo ", 'fig16-static-alpha.csv' using 1:$n with linespoints lw 2 dt 2 pt 6 lc 'red' title 'mean, static alpha (Fig. 17 runs)'" || true)
+    gnuplot <<EOF
+        $term
+        set output 'fig16.png'
+        set title 'Fig. 16: speed-up (training examples to reach a test success level, induction / EBNN) $tag'
+        set xlabel 'training examples per action model (domain theory)'; set ylabel 'speed-up factor'; set logscale x; set grid
+        set key top left
+        plot for [i=3:$((n - 1))] 'fig16.csv' using 1:i with linespoints lw 1 pt 7 title columnhead(i),  '' using 1:$n with linespoints lw 3 pt 7 lc 'black' title 'mean (LOB*)', 1 with lines dt 3 lc 'gray' notitle $static
+EOF
+fi
+if [[ -f xavier.csv ]]; then
+    plots=""
+    for x in xavier-static xavier-random; do
+        [[ -f $x.csv ]] || continue
+        n=$(ncols $x.csv)
+        dt=$([[ $x == xavier-static ]] && echo 1 || echo 2)
+        plots+="${plots:+, }for [i=2:$n] '$x.csv' using 1:i with lines lw 2 dt $dt lc (i - 1) title ('${x#xavier-}: '.columnhead(i))"
+    done
+    if [[ -f xavier-generalization.csv ]]; then
+        # Bar chart of the generalization tests under the learning curves.
+        awk -F, 'NR > 1 { print $1 "|" $2 "," $4 }' xavier-generalization.csv > xavier-generalization.dat
+        gnuplot <<EOF
+            $term
+            set output 'xavier.png'; set terminal pngcairo size 900,1000
+            set multiplot layout 2,1
+            set title 'Xavier (simulated): learning curves $tag'; set xlabel 'episode'; set ylabel 'test success'
+            set yrange [0:1]; set key bottom right font ',9'
+            plot $plots
+            set title 'Generalization: success after training, in the training world and in changed test worlds'
+            unset xlabel; set style fill solid 0.6; set boxwidth 0.7; set xtics rotate by -35 font ',8'; set key off
+            plot 'xavier-generalization.dat' using 0:2:xtic(1) with boxes lc 'steelblue'
+            unset multiplot
+EOF
+    else
+        gnuplot <<EOF
+            $term
+            set output 'xavier.png'
+            set title 'Xavier (simulated): learning curves $tag'; set xlabel 'episode'; set ylabel 'test success'
+            set yrange [0:1]; set key bottom right font ',9'
+            plot $plots
+EOF
+    fi
+fi
+ls "$PWD"/*.png 2> /dev/null || true

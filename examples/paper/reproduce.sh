@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# Reproduces the paper's experiments (Thrun 1995, Figs. 13-17 and the Xavier
+# runs) from the configs in examples/paper/configs, then tabulates and plots
+# them (summarize.sh, plot.sh). See examples/paper/README.md.
+#
+#   reproduce.sh [--quick] [--build DIR] [--runs DIR] [--results DIR] [--threads N] [--only LIST]
+#
+#   --quick     small versions (configs/quick/): a few minutes on 2 cores
+#   --build     build folder with bin/ebnn, bin/ebnn-paper-generalize and the
+#               plugins (default: $EBNN_BUILD or <repo>/build)
+#   --runs      where run folders go (default: <repo>/runs/paper-{quick,full},
+#               git-ignored); trained domain theories are cached in
+#               <runs>/domain-theory-cache and reused by every later run
+#   --results   tables and plots (default: examples/paper/results/{quick,full})
+#   --threads   runs in parallel (default 2)
+#   --only      comma list of steps: fig13,fig15,fig17,xavier,generalize,tables
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+repo=$(cd "$here/../.." && pwd)
+mode=full build=${EBNN_BUILD:-$repo/build} runs="" results="" threads=2 only="fig13,fig15,fig17,xavier,generalize,tables"
+while [[ $# -gt 0 ]]; do
+    case $1 in
+        --quick) mode=quick ;;
+        --build) build=$2; shift ;;
+        --runs) runs=$2; shift ;;
+        --results) results=$2; shift ;;
+        --threads) threads=$2; shift ;;
+        --only) only=$2; shift ;;
+        -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        *) echo "reproduce.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+    esac
+    shift
+done
+runs=${runs:-$repo/runs/paper-$mode}
+results=${results:-$here/results/$mode}
+configs=$here/configs; [[ $mode == quick ]] && configs=$here/configs/quick
+ebnn=$build/bin/ebnn
+gen=$build/bin/ebnn-paper-generalize
+[[ -x $ebnn ]] || { echo "reproduce.sh: $ebnn not found; build first (cmake --build $build --target ebnn ebnn-mlp ebnn-nearest ebnn-simworld ebnn-xavier ebnn-paper-generalize) or pass --build" >&2; exit 1; }
+mkdir -p "$runs" "$results"
+want() { [[ ,$only, == *,$1,* ]]; }
+log=$runs/reproduce.log
+run() {  # run NAME CONFIG: one `ebnn run`, its output kept in the run folder's log
+    echo "== $(date -u +%H:%M:%S) ebnn run $2 --out $runs/$1 --threads $threads" | tee -a "$log"
+    "$ebnn" run "$2" --out "$runs/$1" --threads "$threads" --quiet | tee -a "$log"
+}
+t0=$(date +%s)
+want fig13 && run fig13 "$configs/fig13.json"
+want fig15 && run fig15 "$configs/fig15.json"
+want fig17 && run fig17 "$configs/fig17.json"
+if want xavier; then
+    run xavier-static "$configs/xavier-static.json"
+    run xavier-random "$configs/xavier-random.json"
+fi
+if want generalize; then
+    if [[ -x $gen ]]; then
+        echo "== $(date -u +%H:%M:%S) ebnn-paper-generalize $configs/xavier-static.json $here/configs/xavier-generalization-tests.json" | tee -a "$log"
+        "$gen" "$configs/xavier-static.json" "$here/configs/xavier-generalization-tests.json" \
+            "$runs/xavier-generalize.csv" --threads "$threads" | tee -a "$log"
+    else
+        echo "reproduce.sh: $gen not built; skipping the generalization tests" | tee -a "$log" >&2
+    fi
+fi
+if want tables; then
+    "$here/summarize.sh" "$runs" "$results"
+    "$here/plot.sh" "$results" "[$mode]" || true
+    {
+        echo "mode: $mode"
+        echo "command: examples/paper/reproduce.sh $([[ $mode == quick ]] && echo --quick) --threads $threads --only $only"
+        echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
+        echo "commit: $(git -C "$repo" rev-parse --short HEAD 2> /dev/null || echo unknown)"
+        echo "ebnn: $("$ebnn" --version 2> /dev/null || echo unknown)"
+        echo "wall time of this invocation: $(( $(date +%s) - t0 )) s"
+    } > "$results/RUN-INFO.txt"
+    cp "$log" "$results/reproduce.log" 2> /dev/null || true
+fi
+echo "results: $results"
