@@ -19,7 +19,7 @@ struct Arch {
 }  // namespace
 
 TEST_CASE("mlp: predictions, VJPs and Jacobians match finite differences") {
-    const std::vector<Arch> archs = {{4, 1, {5}}, {3, 2, {6, 4}}, {3, 2, {}}, {9, 11, {7}}, {2, 5, {3}}};
+    const std::vector<Arch> archs = {{4, 1, {5}}, {3, 2, {6, 4}}, {3, 2, {}}, {2, 4, {}}, {9, 11, {7}}, {2, 5, {3}}};
     for (const auto& arch : archs)
         for (const char* hidden : {"sigmoid", "tanh"})
             for (const char* output : {"linear", "sigmoid"}) {
