@@ -122,9 +122,18 @@ json read_domain_theory_manifest(const fs::path& dir, const DomainTheoryExpectat
     if (env_plugin != expected.env_plugin)
         throw bad(fmt::format("the domain theory was trained for environment '{}', the experiment uses '{}'",
                               env_plugin, expected.env_plugin));
-    if (!expected.env_params.is_null() && m["environment"].value("params", json()) != expected.env_params)
-        throw bad(fmt::format("the domain theory was trained for environment parameters {}, the experiment uses {}",
-                              m["environment"].value("params", json()).dump(), expected.env_params.dump()));
+    if (const json saved = m["environment"].value("params", json());
+        !expected.env_params.is_null() && saved != expected.env_params) {
+        std::string differences;
+        for (const auto& op : json::diff(saved, expected.env_params)) {
+            const json::json_pointer where(op["path"].get<std::string>());
+            differences += fmt::format("\n    {}: trained with {}, the experiment has {}", where.to_string(),
+                                       saved.contains(where) ? saved[where].dump() : "(absent)",
+                                       expected.env_params.contains(where) ? expected.env_params[where].dump()
+                                                                           : "(absent)");
+        }
+        throw bad("the domain theory was trained for other environment parameters:" + differences);
+    }
     if (!m["models"].is_array() || static_cast<int>(m["models"].size()) != actions)
         throw bad("\"models\" must list one model file per action");
     return m;
