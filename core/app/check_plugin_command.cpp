@@ -48,6 +48,8 @@ const CommandRegistration registration{"check-plugin", [](CLI::App& app, const G
     cmd->add_option("--seed", args->options.seed, "Seed of the test problems and models")->capture_default_str();
     cmd->add_option("--threads", args->options.threads, "Threads of the thread-safety check")
         ->capture_default_str()->check(CLI::Range(2, 64));
+    cmd->add_option("--slope-examples", args->options.slope_examples, "Examples of the slope-fit check")
+        ->capture_default_str()->check(CLI::Range(1, 100000));
     cmd->add_option("--fd-tolerance", args->options.fd_tolerance,
                     "Max scale-aware error of the Jacobian against finite differences")
         ->capture_default_str();

@@ -91,10 +91,14 @@ void require(bool ok, const std::string& message) {
     if (!ok) throw CheckFailed(message);
 }
 
+// One report line: multi-line messages (schema violations) joined with " | ".
 std::string short_error(const std::exception& e) {
-    std::string what = e.what();
-    if (const auto nl = what.find('\n'); nl != std::string::npos) what = what.substr(0, nl) + " ...";
-    if (what.size() > 160) what = what.substr(0, 157) + "...";
+    std::string what;
+    for (const char c : std::string(e.what())) {
+        if (c == '\n') what += " |";
+        else if (c != ' ' || what.empty() || what.back() != ' ') what += c;
+    }
+    if (what.size() > 400) what = what.substr(0, 397) + "...";
     return what;
 }
 
@@ -424,7 +428,7 @@ ConformanceReport check_approximator_plugin(PluginRegistry& registry, const std:
     run_check(report, "slope fit", [&] {
         need_model();
         Rng rng(derive_seed(options.seed, "conformance/slopes"));
-        const TrainingSet with_slopes = target.sample(rng, 10, true);
+        const TrainingSet with_slopes = target.sample(rng, options.slope_examples, true);
         TrainingSet values_only = with_slopes;
         values_only.slopes.resize(0, 0);
         values_only.slope_weights.resize(0);
@@ -438,7 +442,8 @@ ConformanceReport check_approximator_plugin(PluginRegistry& registry, const std:
             return std::string("supports_slopes() = false; slope targets are ignored");
         }
         const double without = slope_loss(*a, with_slopes), with = slope_loss(*b, with_slopes);
-        const std::string measured = fmt::format("slope loss {} (values only) -> {} (values + slopes)", sci(without), sci(with));
+        const std::string measured = fmt::format("slope loss {} (values only) -> {} (values + slopes), {} examples",
+                                                 sci(without), sci(with), options.slope_examples);
         require(with < options.slope_fit_fraction * without,
                 measured + fmt::format(", needs < {} x", options.slope_fit_fraction));
         return measured;

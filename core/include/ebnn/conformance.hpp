@@ -38,6 +38,9 @@ struct ConformanceOptions {
     /// Slope fitting must bring the slope loss below this fraction of the
     /// slope loss of the same model fitted on values only.
     double slope_fit_fraction = 0.5;
+    /// Examples of the slope-fit problem: few, so values alone leave the
+    /// slopes open and slope targets have something to add.
+    Index slope_examples = 6;
     /// Folder for scratch model files; empty: a fresh folder under temp.
     std::filesystem::path scratch_dir;
 };

@@ -81,14 +81,24 @@ void RbfNetwork::jacobian(ConstVectorRef x, MatrixRef J) const {
 
 Matrix RbfNetwork::choose_centres(const Matrix& inputs, std::uint64_t seed) const {
     const Index n = inputs.cols();
-    const Index M = std::min<Index>(settings_.centres, n);
+    const Index M = settings_.centres;
     // A seeded subset of the inputs: the first M of a Fisher-Yates shuffle.
     ebnn::Rng rng(seed);
     std::vector<Index> order(static_cast<std::size_t>(n));
     std::iota(order.begin(), order.end(), Index{0});
     rng.shuffle(order.begin(), order.end());
     Matrix centres(input_dim_, M);
-    for (Index m = 0; m < M; ++m) centres.col(m) = inputs.col(order[static_cast<std::size_t>(m)]);
+    for (Index m = 0; m < std::min(M, n); ++m) centres.col(m) = inputs.col(order[static_cast<std::size_t>(m)]);
+    // Fewer examples than units: the remaining units sit one width away from
+    // an example in a random direction. A unit centred exactly on an example
+    // has zero slope there, so without these the slope targets (which carry
+    // what few values cannot) would have too few units to act on.
+    Vector direction(input_dim_);
+    for (Index m = n; m < M; ++m) {
+        for (Index j = 0; j < input_dim_; ++j) direction[j] = rng.normal();
+        centres.col(m) = inputs.col(order[static_cast<std::size_t>(m % n)]) +
+                         settings_.width * direction / std::max(direction.norm(), 1e-12);
+    }
     if (settings_.selection != CentreSelection::kmeans) return centres;
 
     // k-means-lite: Lloyd iterations; a unit that wins no input stays put.
