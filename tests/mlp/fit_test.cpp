@@ -177,3 +177,42 @@ TEST_CASE("mlp: reported losses are means in the caller's units") {
     CHECK(r.slope_loss == Approx(slope / d.size()).epsilon(1e-9));
     CHECK(r.slope_loss > 0);
 }
+
+TEST_CASE("mlp: in 2-D too, slopes from eight points beat values alone") {
+    // f(x) = sin(x0) cos(x1) on [-1.5, 1.5]^2; eight seeded points.
+    auto f = [](double a, double b) { return std::sin(a) * std::cos(b); };
+    ebnn::Rng rng(12);
+    ebnn::TrainingSet values, both;
+    values.inputs.resize(2, 8);
+    values.targets.resize(1, 8);
+    for (Index j = 0; j < 8; ++j) {
+        values.inputs.col(j) = random_vector(rng, 2, -1.5, 1.5);
+        values.targets(0, j) = f(values.inputs(0, j), values.inputs(1, j));
+    }
+    both = values;
+    both.allocate_slopes();
+    for (Index j = 0; j < 8; ++j) {
+        const double a = both.inputs(0, j), b = both.inputs(1, j);
+        both.slope(j) << std::cos(a) * std::cos(b), -std::sin(a) * std::sin(b);
+        both.slope_weights[j] = 1.0;
+    }
+    Matrix grid(2, 21 * 21);
+    for (Index i = 0; i < 21; ++i)
+        for (Index k = 0; k < 21; ++k) grid.col(i * 21 + k) << -1.5 + 0.15 * i, -1.5 + 0.15 * k;
+    auto rms = [&](const ebnn::Approximator& model) {
+        const Matrix Y = model.predict_many(grid);
+        double sum = 0;
+        for (Index j = 0; j < grid.cols(); ++j) sum += std::pow(Y(0, j) - f(grid(0, j), grid(1, j)), 2);
+        return std::sqrt(sum / static_cast<double>(grid.cols()));
+    };
+    double e_ebnn = 0, e_bp = 0;
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+        auto bp = make(2, 1, kSineParams, seed), eb = make(2, 1, kSineParams, seed);
+        bp->fit(values);
+        eb->fit(both);
+        e_bp += rms(*bp) / 3;
+        e_ebnn += rms(*eb) / 3;
+    }
+    INFO("held-out RMS: EBNN " << e_ebnn << ", backprop " << e_bp);
+    CHECK(e_ebnn < 0.5 * e_bp);
+}
