@@ -170,7 +170,11 @@ FitReport MlpApproximator::fit(const TrainingSet& data) {
     }
 
     // Train a copy: a NumericalError leaves the model as it was.
-    Network candidate = options_.warm_start ? rescale(net_, scaler_, scaler) : initial_;
+    // Initial weights are meant for standardised data as they are; learned
+    // ones are re-expressed so that the warm start keeps their function.
+    Network candidate = !options_.warm_start ? initial_
+                        : fitted_            ? rescale(net_, scaler_, scaler)
+                                             : net_;
     const FitReport report = train(candidate, d, training, validation, options_.training, shuffle_rng_);
     Network folded = rescale(candidate, scaler, Scaler::identity(in, out));
     FitReport result = report;
@@ -195,6 +199,7 @@ FitReport MlpApproximator::fit(const TrainingSet& data) {
     net_ = std::move(candidate);
     scaler_ = scaler;
     folded_ = std::move(folded);
+    fitted_ = true;
     return result;
 }
 
@@ -205,6 +210,7 @@ void MlpApproximator::save(std::ostream& out) const {
     for (Index s : net_.sizes()) binary::write<std::int64_t>(out, s);
     binary::write<std::uint8_t>(out, static_cast<std::uint8_t>(net_.hidden_activation()));
     binary::write<std::uint8_t>(out, static_cast<std::uint8_t>(net_.output_activation()));
+    binary::write<std::uint8_t>(out, fitted_ ? 1 : 0);
     binary::write_matrix(out, scaler_.x_mean);
     binary::write_matrix(out, scaler_.x_scale);
     binary::write_matrix(out, scaler_.y_mean);
@@ -257,6 +263,9 @@ void MlpApproximator::load(std::istream& in) {
                ") do not match this model's " + to_string(net_.hidden_activation()) + " / " +
                to_string(net_.output_activation()));
 
+    const auto fitted = binary::read<std::uint8_t>(in);
+    if (fitted > 1) refuse("bad 'fitted' flag " + std::to_string(fitted));
+
     Scaler scaler;
     scaler.x_mean = read_vector(in, input_dim(), "input mean", false);
     scaler.x_scale = read_vector(in, input_dim(), "input scale", true);
@@ -283,6 +292,7 @@ void MlpApproximator::load(std::istream& in) {
     net_ = std::move(net);
     scaler_ = std::move(scaler);
     folded_ = std::move(folded);
+    fitted_ = fitted == 1;
 }
 
 }  // namespace ebnn::mlp

@@ -56,6 +56,7 @@ private:
     Network folded_;   // net_ on raw data
     Rng split_rng_;
     Rng shuffle_rng_;
+    bool fitted_ = false;  // weights have learned (fit or loaded): warm starts keep them
 };
 
 }  // namespace ebnn::mlp

@@ -216,3 +216,18 @@ TEST_CASE("mlp: in 2-D too, slopes from eight points beat values alone") {
     INFO("held-out RMS: EBNN " << e_ebnn << ", backprop " << e_bp);
     CHECK(e_ebnn < 0.5 * e_bp);
 }
+
+TEST_CASE("mlp: with scaling the first fit does not depend on the units of x and y") {
+    // Inputs in millimetres instead of metres, outputs x 1000: the standardised
+    // problems are the same, so are the fitted functions (up to rounding).
+    const nlohmann::json params = {{"hidden", {6}}, {"epochs", 100}, {"validation_fraction", 0.0}};
+    ebnn::TrainingSet metres = offset_data(2, 1, 20, 8), millimetres = metres;
+    millimetres.inputs *= 1000.0;
+    millimetres.targets *= 1000.0;
+    auto a = make(2, 1, params, 5), b = make(2, 1, params, 5);
+    a->fit(metres);
+    b->fit(millimetres);
+    const Vector x = (Vector(2) << 2.5, 4.0).finished();
+    CHECK(b->predict(1000.0 * x)[0] == Approx(1000.0 * a->predict(x)[0]).epsilon(1e-6));
+    CHECK(ebnn::relative_error(b->jacobian_at(1000.0 * x), a->jacobian_at(x)) < 1e-6);
+}

@@ -99,8 +99,10 @@ TEST_CASE("mlp: truncated, corrupted and mismatched payloads are refused") {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     CHECK(refused(patched(bytes.size() - 8, &nan, 8)));  // a weight
     const double negative = -1.0;
-    // The input scale follows the input mean: magic..activations, mean (16 + 24 bytes).
-    CHECK(refused(patched(16 + 4 * 8 + 2 + (16 + 24) + 16, &negative, 8)));
+    const std::uint8_t bad_flag = 2;
+    CHECK(refused(patched(16 + 4 * 8 + 2, &bad_flag, 1)));  // the 'fitted' flag
+    // The input scale follows the input mean: header..flag, mean (16 + 24 bytes).
+    CHECK(refused(patched(16 + 4 * 8 + 3 + (16 + 24) + 16, &negative, 8)));
 
     // Another architecture, activation or size of this object's spec.
     for (const nlohmann::json& other :
