@@ -18,7 +18,7 @@ namespace ebnn::mlp {
 namespace {
 
 constexpr char kMagic[8] = {'E', 'B', 'N', 'N', '-', 'M', 'L', 'P'};
-constexpr std::uint32_t kPayloadVersion = 1;
+constexpr std::uint32_t kPayloadVersion = 2;  // 2: adds the "fitted" flag
 
 std::string describe(const std::vector<Index>& sizes) {
     std::string s;

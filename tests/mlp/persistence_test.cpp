@@ -87,7 +87,7 @@ TEST_CASE("mlp: truncated, corrupted and mismatched payloads are refused") {
         std::memcpy(s.data() + at, value, size);
         return s;
     };
-    const std::uint32_t version = 2, layers = 3;
+    const std::uint32_t version = 99, layers = 3;
     const std::int64_t width = 6;
     const std::uint8_t tanh_code = 2, bad_code = 7;
     CHECK(refused(patched(0, "X", 1)));                  // magic
