@@ -195,6 +195,9 @@ FitReport MlpApproximator::fit(const TrainingSet& data) {
             const Losses v = mean_losses(folded, raw, validation);
             result.validation_loss = v.value + v.slope;
         }
+        if (!std::isfinite(result.value_loss + result.slope_loss) ||
+            std::isinf(result.validation_loss))
+            throw NumericalError("mlp fit: the final loss in the data's units is not finite");
     }
     net_ = std::move(candidate);
     scaler_ = scaler;
