@@ -35,14 +35,18 @@ if [[ -f fig14.csv ]]; then
         plot 'fig14.csv' using 1:2 with linespoints lw 2 pt 7 notitle
 EOF
 fi
-for fig in fig15 fig17; do
+for fig in fig15 fig17 fig15-delta-max; do
     [[ -f $fig-smoothed.csv ]] || continue
     n=$(ncols $fig-smoothed.csv)
-    what=$([[ $fig == fig15 ]] && echo 'EBNN with LOB*' || echo 'EBNN with static alpha = 1')
+    case $fig in
+        fig15) what='Fig. 15: EBNN with LOB* (delta_max = 0.05)' ;;
+        fig17) what='Fig. 17: EBNN with static alpha = 1' ;;
+        *) what='(extra) EBNN with LOB*, delta_max = 0.2' ;;
+    esac
     gnuplot <<EOF
         $term
         set output '$fig.png'
-        set title 'Fig. ${fig#fig}: $what per domain theory vs induction (window-averaged) $tag'
+        set title '$what per domain theory vs induction (window-averaged) $tag'
         set xlabel 'episode'; set ylabel 'test success (mean of runs)'; set yrange [0:1]; set key bottom right
         plot '$fig-smoothed.csv' using 1:2 with lines lw 6 lc rgb '#aaaaaa' title columnhead(2), \\
              for [i=3:$n] '' using 1:i with lines lw 2 lc (i - 2) title columnhead(i)
@@ -50,7 +54,8 @@ EOF
 done
 if [[ -f fig16.csv ]]; then
     n=$(ncols fig16.csv)
-    static=$([[ -f fig16-static-alpha.csv ]] && echo ", 'fig16-static-alpha.csv' using 1:$n with linespoints lw 2 dt 2 pt 6 lc 'red' title 'mean, static alpha (Fig. 17 runs)'" || true)
+    static=$([[ -f fig16-static-alpha.csv ]] && echo ", 'fig16-static-alpha.csv' using 1:$n with linespoints lw 2 dt 2 pt 6 lc 'red' title 'mean, static alpha = 1 (Fig. 17 runs)'" || true)
+    static+=$([[ -f fig16-delta-max.csv ]] && echo ", 'fig16-delta-max.csv' using 1:$n with linespoints lw 2 dt 4 pt 4 lc 'blue' title 'mean, LOB* delta_max = 0.2'" || true)
     gnuplot <<EOF
         $term
         set output 'fig16.png'
@@ -68,19 +73,23 @@ if [[ -f xavier.csv ]]; then
         dt=$([[ $x == xavier-static ]] && echo 1 || echo 2)
         plots+="${plots:+, }for [i=2:$n] '$x.csv' using 1:i with lines lw 2 dt $dt lc (i - 1) title ('${x#xavier-}: '.columnhead(i))"
     done
-    if [[ -f xavier-generalization.csv ]]; then
-        # Bar chart of the generalization tests under the learning curves.
-        awk -F, 'NR > 1 { print $1 "|" $2 "," $4 }' xavier-generalization.csv > xavier-generalization.dat
+    if [[ -f xavier-generalization-wide.csv ]]; then
+        # Clustered bars of the generalization tests under the learning curves.
+        nv=$(ncols xavier-generalization-wide.csv)
         gnuplot <<EOF
             $term
-            set output 'xavier.png'; set terminal pngcairo size 900,1000
-            set multiplot layout 2,1
+            set terminal pngcairo size 1000,1150 noenhanced font 'Sans,11'
+            set output 'xavier.png'
+            set multiplot
+            set size 1,0.5; set origin 0,0.5
             set title 'Xavier (simulated): learning curves $tag'; set xlabel 'episode'; set ylabel 'test success'
             set yrange [0:1]; set key bottom right font ',9'
             plot $plots
-            set title 'Generalization: success after training, in the training world and in changed test worlds'
-            unset xlabel; set style fill solid 0.6; set boxwidth 0.7; set xtics rotate by -35 font ',8'; set key off
-            plot 'xavier-generalization.dat' using 0:2:xtic(1) with boxes lc 'steelblue'
+            set size 1,0.5; set origin 0,0
+            set title 'Generalization: test success after training (training world and changed test worlds)'
+            unset xlabel; set style data histograms; set style histogram clustered gap 1; set style fill solid 0.7 border -1
+            set boxwidth 0.9; set xtics rotate by -20 font ',9' nomirror; set bmargin 7; set key top right font ',9'
+            plot for [i=2:$nv] 'xavier-generalization-wide.csv' using i:xtic(1) title columnhead(i)
             unset multiplot
 EOF
     else

@@ -13,11 +13,12 @@
 #               <runs>/domain-theory-cache and reused by every later run
 #   --results   tables and plots (default: examples/paper/results/{quick,full})
 #   --threads   runs in parallel (default 2)
-#   --only      comma list of steps: fig13,fig15,fig17,xavier,generalize,tables
+#   --only      comma list of steps: fig13,fig15,fig17,fig15-delta-max,xavier,
+#               generalize,tables (default: all)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/../.." && pwd)
-mode=full build=${EBNN_BUILD:-$repo/build} runs="" results="" threads=2 only="fig13,fig15,fig17,xavier,generalize,tables"
+mode=full build=${EBNN_BUILD:-$repo/build} runs="" results="" threads=2 only="fig13,fig15,fig17,fig15-delta-max,xavier,generalize,tables"
 while [[ $# -gt 0 ]]; do
     case $1 in
         --quick) mode=quick ;;
@@ -26,7 +27,7 @@ while [[ $# -gt 0 ]]; do
         --results) results=$2; shift ;;
         --threads) threads=$2; shift ;;
         --only) only=$2; shift ;;
-        -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
         *) echo "reproduce.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     esac
     shift
@@ -48,6 +49,7 @@ t0=$(date +%s)
 want fig13 && run fig13 "$configs/fig13.json"
 want fig15 && run fig15 "$configs/fig15.json"
 want fig17 && run fig17 "$configs/fig17.json"
+want fig15-delta-max && run fig15-delta-max "$configs/fig15-delta-max.json"
 if want xavier; then
     run xavier-static "$configs/xavier-static.json"
     run xavier-random "$configs/xavier-random.json"

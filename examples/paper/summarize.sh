@@ -169,13 +169,22 @@ xavier_table() {
     }' "$1"
 }
 
+# The tables split on commas: refuse quoted names that contain one.
+for f in "$runs"/*/episodes.csv "$runs"/xavier-generalize.csv; do
+    [[ -f $f ]] || continue
+    if grep -Eq '(^|,)"[^"]*,[^"]*"(,|$)' "$f"; then
+        echo "summarize.sh: $f: a variant or condition name contains a comma; rename it in the config" >&2
+        exit 1
+    fi
+done
+
 if [[ -f $runs/fig13/episodes.csv ]]; then
     wide_mean "$runs/fig13/episodes.csv" > "$out/fig13.csv"
     wide_runs "$runs/fig13/episodes.csv" > "$out/fig13-runs.csv"
     { echo "variant,runs,episodes,mean_test_success,final_test_success,mean_alpha,dt_rms"
       summary_table "$runs/fig13/summary.json"; } > "$out/fig13-summary.csv"
 fi
-for fig in fig15 fig17; do
+for fig in fig15 fig17 fig15-delta-max; do
     [[ -f $runs/$fig/episodes.csv ]] || continue
     wide_mean "$runs/$fig/episodes.csv" > "$out/$fig.csv"
     wide_mean "$runs/$fig/episodes.csv" "$smooth_half" > "$out/$fig-smoothed.csv"
@@ -190,6 +199,9 @@ if [[ -f $out/fig15-summary.csv ]]; then
 fi
 if [[ -f $out/fig17-summary.csv ]]; then
     speedup_table "$out/fig17-summary.csv" "$out/fig17-reach.csv" > "$out/fig16-static-alpha.csv"
+fi
+if [[ -f $out/fig15-delta-max-summary.csv ]]; then
+    speedup_table "$out/fig15-delta-max-summary.csv" "$out/fig15-delta-max-reach.csv" > "$out/fig16-delta-max.csv"
 fi
 xrows=""
 for x in xavier-static xavier-random; do
@@ -207,5 +219,11 @@ if [[ -f $runs/xavier-generalize.csv ]]; then
           s[v] += $4; c[v]++; if ($4 < mn[v]) mn[v] = $4 }
         END { for (i = 1; i <= n; i++) printf "%s,%d,%.3f,%.3f\n", order[i], c[order[i]], s[order[i]] / c[order[i]], mn[order[i]] }' \
         "$runs/xavier-generalize.csv" > "$out/xavier-generalization.csv"
+    # condition,<variant 1>,<variant 2>,...: mean test success, for the bar chart.
+    awk -F, 'NR == 1 { next }
+        { if (!($1 in vs)) { vs[$1] = 1; vo[++nv] = $1 } if (!($2 in cs)) { cs[$2] = 1; co[++nc] = $2 } m[$2, $1] = $4 }
+        END { printf "condition"; for (i = 1; i <= nv; i++) printf ",%s", vo[i]; printf "\n"
+              for (j = 1; j <= nc; j++) { printf "%s", co[j]; for (i = 1; i <= nv; i++) printf ",%s", m[co[j], vo[i]]; printf "\n" } }' \
+        "$out/xavier-generalization.csv" > "$out/xavier-generalization-wide.csv"
 fi
 echo "tables written to $out:"; ls "$out"
