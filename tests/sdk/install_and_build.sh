@@ -93,4 +93,20 @@ if "$prefix/bin/ebnn" run --help >/dev/null 2>&1 && [[ -f "$experiment" ]]; then
 else
     step "skipped: ebnn run or $experiment not available"
 fi
+step "installed shipped approximators conform"
+for name in $(sed -n 's|^\([a-z0-9_-]*\) *approximator .*|\1|p' "$work/plugins.txt"); do
+    [[ "$name" == rbf ]] && continue
+    "$prefix/bin/ebnn" check-plugin "$name" >"$work/check-$name.txt" 2>&1 \
+        || { cat "$work/check-$name.txt"; fail "installed $name does not conform"; }
+    echo "$name: $(tail -n1 "$work/check-$name.txt")"
+done
+
+step "the prefix is relocatable: move it, everything is still found"
+mv "$prefix" "$work/moved"
+"$work/moved/bin/ebnn" plugins >"$work/moved.txt" 2>&1 || { cat "$work/moved.txt"; fail "moved ebnn plugins"; }
+grep -q "^rbf .*$work/moved/" "$work/moved.txt" || { cat "$work/moved.txt"; fail "moved prefix: rbf not found"; }
+run_logged "$cmake" -S "$src/tests/sdk/consumer" -B "$work/consumer-moved" "${gen[@]}" -DCMAKE_BUILD_TYPE=Release \
+    "-DCMAKE_PREFIX_PATH=$work/moved" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF
+run_logged "$cmake" --build "$work/consumer-moved"
+"$work/consumer-moved/where" | grep -qx "schemas $work/moved/share/ebnn/schemas" || fail "moved prefix: schemas not found"
 echo "install_and_build: all steps passed"
