@@ -5,8 +5,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <fstream>
-#include <functional>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -112,8 +110,8 @@ std::string exception_kind(const std::exception& e) {
     return typeid(e).name();
 }
 
-/// Runs `body`; an exception that escapes is the check's failure. The
-/// exception that `expected` names must be thrown inside body and caught there.
+/// Runs `body` (which returns the PASS detail); any exception that escapes
+/// it is the check's failure, reported with its type and message.
 template <class Fn>
 void run_check(ConformanceReport& report, const std::string& name, Fn&& body) {
     CheckResult result{name, false, ""};
