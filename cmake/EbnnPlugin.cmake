@@ -22,7 +22,10 @@ function(ebnn_add_plugin)
     LIBRARY_OUTPUT_DIRECTORY "${EBNN_PLUGIN_OUTPUT_DIR}"
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON
-    POSITION_INDEPENDENT_CODE ON)
+    POSITION_INDEPENDENT_CODE ON
+    # Installed at <libdir>/ebnn/plugins: find libebnn_core in <libdir> even
+    # when a host other than `ebnn` loads the plugin.
+    INSTALL_RPATH "$ORIGIN/../..")
   target_compile_features(${target} PRIVATE cxx_std_20)
   target_link_libraries(${target} PRIVATE ebnn::core)
   target_link_options(${target} PRIVATE "-Wl,--no-undefined")
