@@ -233,8 +233,10 @@ ExperimentResult run_experiment(const ExperimentConfig& config, PluginRegistry& 
     const bool write = !options.out_dir.empty();
 
     fs::path cache_root = config.resolved["domain_theory"]["cache_dir"].get<std::string>();
+    fs::path out_abs = fs::absolute(options.out_dir).lexically_normal();
+    if (out_abs.filename().empty()) out_abs = out_abs.parent_path();  // "runs/x/"
     if (cache_root.empty())
-        cache_root = write ? fs::absolute(options.out_dir).parent_path() / "domain-theory-cache"
+        cache_root = write ? out_abs.parent_path() / "domain-theory-cache"
                            : fs::temp_directory_path() / "ebnn-domain-theory-cache";
     DomainTheoryCache cache(cache_root, registry);
 
