@@ -5,6 +5,7 @@
 #include <cstring>
 #include <istream>
 #include <limits>
+#include <new>
 #include <numeric>
 #include <ostream>
 #include <string>
@@ -37,6 +38,13 @@ Network make_network(const ApproximatorSpec& spec, const MlpOptions& o) {
     Rng rng(derive_seed(spec.seed, "init"));
     net.initialize(rng, o.init_scale);
     return net;
+}
+
+/// A rows x cols matrix over `buffer`, growing it when too small (never shrinking).
+Eigen::Map<Matrix> grow(std::vector<double>& buffer, Index rows, Index cols) {
+    const auto size = static_cast<std::size_t>(rows * cols);
+    if (buffer.size() < size) buffer.resize(size);
+    return {buffer.data(), rows, cols};
 }
 
 }  // namespace
@@ -135,7 +143,8 @@ FitReport MlpApproximator::fit(const TrainingSet& data) {
     }
 
     // The held-out split (fresh each fit, from the 'split' stream).
-    std::vector<Index> order(static_cast<std::size_t>(n));
+    std::vector<Index>& order = order_;
+    order.resize(static_cast<std::size_t>(n));
     std::iota(order.begin(), order.end(), Index{0});
     Index n_val = 0;
     if (options_.validation_fraction > 0 && n >= options_.min_examples_for_validation) {
@@ -144,30 +153,59 @@ FitReport MlpApproximator::fit(const TrainingSet& data) {
             n - 1);
         split_rng_.shuffle(order.begin(), order.end());
     }
-    const std::vector<Index> validation(order.begin(), order.begin() + n_val);
-    const std::vector<Index> training(order.begin() + n_val, order.end());
+    validation_.assign(order.begin(), order.begin() + n_val);
+    training_.assign(order.begin() + n_val, order.end());
+    const std::vector<Index>& validation = validation_;
+    const std::vector<Index>& training = training_;
 
     // Scaling from the training examples only.
-    Matrix Xt(in, static_cast<Index>(training.size())), Yt(out, static_cast<Index>(training.size()));
-    for (std::size_t k = 0; k < training.size(); ++k) {
-        Xt.col(static_cast<Index>(k)) = data.inputs.col(training[k]);
-        Yt.col(static_cast<Index>(k)) = data.targets.col(training[k]);
-    }
     const bool scale_y = options_.scale_outputs && options_.output_activation == Activation::linear;
-    const Scaler scaler = Scaler::fit(Xt, Yt, options_.scale_inputs, scale_y);
+    Scaler scaler = Scaler::identity(in, out);
+    if (options_.scale_inputs || scale_y) {
+        if (n_val == 0) {  // training = all examples, in order
+            scaler = Scaler::fit(data.inputs, data.targets, options_.scale_inputs, scale_y);
+        } else {
+            const auto m = static_cast<Index>(training.size());
+            auto Xt = grow(subset_x_, in, m);
+            auto Yt = grow(subset_y_, out, m);
+            for (Index k = 0; k < m; ++k) {
+                Xt.col(k) = data.inputs.col(training[static_cast<std::size_t>(k)]);
+                Yt.col(k) = data.targets.col(training[static_cast<std::size_t>(k)]);
+            }
+            scaler = Scaler::fit(Xt, Yt, options_.scale_inputs, scale_y);
+        }
+    }
 
-    ScaledData d;
-    d.X = ((data.inputs.colwise() - scaler.x_mean).array().colwise() / scaler.x_scale.array()).matrix();
-    d.Y = ((data.targets.colwise() - scaler.y_mean).array().colwise() / scaler.y_scale.array()).matrix();
+    // The data in standardised units: the caller's matrices where a part is
+    // not scaled, otherwise scaled copies in reused buffers.
     const bool slopes = data.has_slopes() && (data.slope_weights.array() > 0).any();
-    if (slopes) {
+    using CMap = Eigen::Map<const Matrix>;
+    const bool x_raw = (scaler.x_mean.array() == 0).all() && (scaler.x_scale.array() == 1).all();
+    const bool y_raw = (scaler.y_mean.array() == 0).all() && (scaler.y_scale.array() == 1).all();
+    const CMap X_raw(data.inputs.data(), in, n), Y_raw(data.targets.data(), out, n);
+    const CMap S_raw(data.slopes.data(), in * out, slopes ? n : 0);
+    const Eigen::Map<const Vector> alpha(data.slope_weights.data(), slopes ? n : 0);
+    CMap X_s = X_raw, Y_s = Y_raw, S_s = S_raw;
+    if (!x_raw) {
+        auto X = grow(scaled_x_, in, n);
+        X = ((data.inputs.colwise() - scaler.x_mean).array().colwise() / scaler.x_scale.array()).matrix();
+        new (&X_s) CMap(X.data(), in, n);
+    }
+    if (!y_raw) {
+        auto Y = grow(scaled_y_, out, n);
+        Y = ((data.targets.colwise() - scaler.y_mean).array().colwise() / scaler.y_scale.array()).matrix();
+        new (&Y_s) CMap(Y.data(), out, n);
+    }
+    if (slopes && !((scaler.x_scale.array() == 1).all() && (scaler.y_scale.array() == 1).all())) {
         // S~ = diag(1/sy) S diag(sx), element (k, j) at k + j * out.
         Vector w(out * in);
         for (Index j = 0; j < in; ++j)
             for (Index k = 0; k < out; ++k) w[k + j * out] = scaler.x_scale[j] / scaler.y_scale[k];
-        d.S = (data.slopes.array().colwise() * w.array()).matrix();
-        d.alpha = data.slope_weights;
+        auto S = grow(scaled_s_, in * out, n);
+        S = (data.slopes.array().colwise() * w.array()).matrix();
+        new (&S_s) CMap(S.data(), in * out, n);
     }
+    const DataView d{X_s, Y_s, S_s, alpha};
 
     // Train a copy: a NumericalError leaves the model as it was.
     // Initial weights are meant for standardised data as they are; learned
@@ -175,24 +213,19 @@ FitReport MlpApproximator::fit(const TrainingSet& data) {
     Network candidate = !options_.warm_start ? initial_
                         : fitted_            ? rescale(net_, scaler_, scaler)
                                              : net_;
-    const FitReport report = train(candidate, d, training, validation, options_.training, shuffle_rng_);
+    const FitReport report =
+        train(candidate, d, training, validation, options_.training, shuffle_rng_, scratch_);
     Network folded = rescale(candidate, scaler, Scaler::identity(in, out));
     FitReport result = report;
     {
         // Report in the caller's units (comparable across plugins): the folded
         // network on the unscaled examples. Early stopping used the standardised loss.
-        ScaledData raw;
-        raw.X = data.inputs;
-        raw.Y = data.targets;
-        if (slopes) {
-            raw.S = data.slopes;
-            raw.alpha = data.slope_weights;
-        }
-        const Losses t = mean_losses(folded, raw, training);
+        const DataView raw{X_raw, Y_raw, S_raw, alpha};
+        const Losses t = mean_losses(folded, raw, training, scratch_);
         result.value_loss = t.value;
         result.slope_loss = t.slope;
         if (!validation.empty()) {
-            const Losses v = mean_losses(folded, raw, validation);
+            const Losses v = mean_losses(folded, raw, validation, scratch_);
             result.validation_loss = v.value + v.slope;
         }
         if (!std::isfinite(result.value_loss + result.slope_loss) ||

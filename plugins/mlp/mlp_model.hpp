@@ -57,6 +57,11 @@ private:
     Rng split_rng_;
     Rng shuffle_rng_;
     bool fitted_ = false;  // weights have learned (fit or loaded): warm starts keep them
+    // Reused across fits (grow-only): repeated fits on similar data allocate
+    // no per-example buffers. The scaled copies are made only when scaling is on.
+    TrainScratch scratch_;
+    std::vector<Index> order_, validation_, training_;
+    std::vector<double> subset_x_, subset_y_, scaled_x_, scaled_y_, scaled_s_;
 };
 
 }  // namespace ebnn::mlp

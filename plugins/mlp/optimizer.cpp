@@ -13,6 +13,8 @@ public:
         velocity_ = o_.momentum * velocity_ - o_.learning_rate * grad;
         theta += velocity_;
     }
+    void reset() override { velocity_.setZero(); }
+    Index size() const override { return velocity_.size(); }
 
 private:
     OptimizerOptions o_;
@@ -32,6 +34,12 @@ public:
         const double lr = o_.learning_rate * std::sqrt(c2) / c1;
         theta.array() -= lr * m_.array() / (v_.array().sqrt() + o_.epsilon * std::sqrt(c2));
     }
+    void reset() override {
+        m_.setZero();
+        v_.setZero();
+        t_ = 0;
+    }
+    Index size() const override { return m_.size(); }
 
 private:
     OptimizerOptions o_;

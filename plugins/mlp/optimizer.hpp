@@ -18,6 +18,9 @@ public:
     virtual ~Optimizer() = default;
     /// theta <- theta - step(grad). Allocation-free after construction.
     virtual void step(Vector& theta, const Vector& grad) = 0;
+    /// Back to zero state, as if just made (lets a model reuse one across fits).
+    virtual void reset() = 0;
+    virtual Index size() const = 0;
 };
 
 /// A fresh optimizer (zero state) for `size` parameters.

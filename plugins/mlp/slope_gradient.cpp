@@ -1,5 +1,7 @@
 #include "slope_gradient.hpp"
 
+#include <algorithm>
+
 #include "activation.hpp"
 #include "ebnn/error.hpp"
 
@@ -19,19 +21,46 @@ Slice slice(double* base, Index h, Index in, Index m, Index j) {
 
 }  // namespace
 
+namespace {
+
+/// Slope examples per tangent pass: about 256 KiB of tangents per buffer
+/// (L2-resident), at least 4 and at most 64 examples.
+Index tangent_chunk(const Network& net) {
+    Index width = 1;
+    for (std::size_t l = 1; l < net.sizes().size(); ++l) width = std::max(width, net.sizes()[l]);
+    constexpr Index kDoubles = 32 * 1024;
+    return std::clamp<Index>(kDoubles / (width * net.input_dim()), 4, 64);
+}
+
+}  // namespace
+
 void GradientWorkspace::reserve(const Network& net, Index capacity, bool with_slopes) {
     const int L = net.num_layers();
+    std::vector<Activation> acts(static_cast<std::size_t>(L));
+    for (int l = 0; l < L; ++l) acts[static_cast<std::size_t>(l)] = net.activation(l);
+    const bool same_net = sizes_ == net.sizes() && acts_ == acts;
+    if (same_net && capacity <= capacity_ && (with_slopes_ || !with_slopes)) return;
+    if (same_net) {
+        capacity = std::max(capacity, capacity_);
+        with_slopes = with_slopes || with_slopes_;
+    }
+    sizes_ = net.sizes();
+    acts_ = std::move(acts);
     const Index w = net.max_width(), in = net.input_dim();
     capacity_ = capacity;
     with_slopes_ = with_slopes;
+    chunk_ = with_slopes ? std::min(capacity, tangent_chunk(net)) : 0;
     act_.resize(L);
     d1_.resize(L);
+    extra_.resize(L);
     for (int l = 0; l < L; ++l) {
         act_[l].resize(net.sizes()[l + 1], capacity);
         d1_[l].resize(net.sizes()[l + 1], capacity);
+        const bool curved = with_slopes && net.activation(l) != Activation::linear;
+        extra_[l].resize(net.sizes()[l + 1], curved ? capacity : 0);
     }
     for (auto& d : delta_) d.resize(w * capacity);
-    const Index tangent_cols = with_slopes ? in * capacity : 0;
+    const Index tangent_cols = in * chunk_;
     zdot_.resize(L);
     adot_.resize(L);
     for (int l = 0; l < L; ++l) {
@@ -42,19 +71,18 @@ void GradientWorkspace::reserve(const Network& net, Index capacity, bool with_sl
         adot_[l].resize(net.sizes()[l + 1], tangent_cols);
     }
     for (auto& g : gbar_) g.resize(w * tangent_cols);
-    rowsum_.resize(w, with_slopes ? capacity : 0);
-    ones_ = Vector::Ones(with_slopes ? capacity : 0);
+    rowsum_.resize(w, chunk_);
+    ones_ = Vector::Ones(chunk_);
 }
 
 Losses batch_loss(const Network& net, const Batch& batch, GradientWorkspace& ws, Vector* grad) {
     const int L = net.num_layers();
     const Index B = batch.X.cols();
-    const Index m = batch.S.cols();
+    const Index m = batch.alpha.size();
     const Index in = net.input_dim(), out = net.output_dim();
-    const Index mi = in * m;
     const auto& sizes = net.sizes();
-    if (B > ws.capacity() || (m > 0 && !ws.with_slopes()) || m > B || batch.alpha.size() != m ||
-        (m > 0 && batch.S.rows() != in * out))
+    if (B > ws.capacity() || (m > 0 && !ws.with_slopes()) || m > B || ws.sizes_ != sizes ||
+        (!batch.slope_columns && batch.S.cols() != m) || (m > 0 && batch.S.rows() != in * out))
         throw Error("mlp: batch does not fit its workspace");
     Losses losses;
 
@@ -70,80 +98,94 @@ Losses batch_loss(const Network& net, const Batch& batch, GradientWorkspace& ws,
     forward_layer(0, batch.X);
     for (int l = 1; l < L; ++l) forward_layer(l, ws.act_[l - 1].leftCols(B));
 
-    // Input tangents of the slope examples: Ad_1 = act'(z_1) . W_1, then
-    // Zd_l = W_l Ad_{l-1} (one product for all examples), Ad_l = act'(z_l) . Zd_l.
-    for (int l = 0; l < L && m > 0; ++l) {
-        const Index h = sizes[l + 1];
-        double* ad = ws.adot_[l].data();
-        const auto d1 = ws.d1_[l].leftCols(m).array();
-        if (l == 0) {
-            for (Index j = 0; j < in; ++j)
-                slice(ad, h, in, m, j) = (d1.colwise() * net.weight(0).col(j).array()).matrix();
-            continue;
+    // The slope examples, a chunk of c at a time (columns c0 .. c0 + c - 1).
+    // Its gradient goes straight into `grad`, except the act'' terms, which
+    // join the value backprop below through extra_.
+    for (Index c0 = 0; c0 < m; c0 += ws.chunk_) {
+        const Index c = std::min(ws.chunk_, m - c0);
+        const Index ci = in * c;
+        // Input tangents: Ad_1 = act'(z_1) . W_1, then Zd_l = W_l Ad_{l-1}
+        // (one product for the chunk), Ad_l = act'(z_l) . Zd_l.
+        for (int l = 0; l < L; ++l) {
+            const Index h = sizes[l + 1];
+            double* ad = ws.adot_[l].data();
+            const auto d1 = ws.d1_[l].middleCols(c0, c).array();
+            if (l == 0) {
+                for (Index j = 0; j < in; ++j)
+                    slice(ad, h, in, c, j) = (d1.colwise() * net.weight(0).col(j).array()).matrix();
+                continue;
+            }
+            const bool linear = net.activation(l) == Activation::linear;
+            MapM zd(linear ? ad : ws.zdot_[l].data(), h, ci);  // after a linear layer Ad = Zd
+            zd.noalias() = net.weight(l) * ws.adot_[l - 1].leftCols(ci);
+            if (!linear)
+                for (Index j = 0; j < in; ++j)
+                    slice(ad, h, in, c, j) = (slice(zd.data(), h, in, c, j).array() * d1).matrix();
         }
-        const bool linear = net.activation(l) == Activation::linear;
-        MapM zd(linear ? ad : ws.zdot_[l].data(), h, mi);  // after a linear layer Ad = Zd
-        zd.noalias() = net.weight(l) * ws.adot_[l - 1].leftCols(mi);
-        if (!linear)
-            for (Index j = 0; j < in; ++j)
-                slice(ad, h, in, m, j) = (slice(zd.data(), h, in, m, j).array() * d1).matrix();
-    }
-
-    // Residuals; their gradients seed the two backward passes.
-    MapM dA(ws.delta_[0].data(), out, B);
-    dA = ws.act_[L - 1].leftCols(B) - batch.Y;
-    losses.value = dA.squaredNorm();
-    dA *= 2.0;
-    // Block i of the output tangents, flattened, is column i of S's layout.
-    MapM G(ws.gbar_[0].data(), out * in, m);
-    if (m > 0) {
-        G = MapM(ws.adot_[L - 1].data(), out * in, m) - batch.S;
-        for (Index i = 0; i < m; ++i) {
-            losses.slope += batch.alpha[i] * G.col(i).squaredNorm();
-            G.col(i) *= 2.0 * batch.alpha[i];
+        // Block i of the output tangents, flattened, is a column of S's layout.
+        MapM G(ws.gbar_[0].data(), out * in, c);
+        G = MapM(ws.adot_[L - 1].data(), out * in, c);
+        for (Index i = 0; i < c; ++i) {
+            const Index e = c0 + i;
+            G.col(i) -= batch.S.col(batch.slope_columns ? batch.slope_columns[e] : e);
+            losses.slope += batch.alpha[e] * G.col(i).squaredNorm();
+            G.col(i) *= 2.0 * batch.alpha[e];
         }
-    }
-    if (!grad) return losses;
-
-    int dc = 0, gc = 0;
-    for (int l = L - 1; l >= 0; --l) {
-        const Index h = sizes[l + 1];
-        const Activation f = net.activation(l);
-        auto gW = net.weight_in(grad->data(), l);
-        auto gb = net.bias_in(grad->data(), l);
-        MapM dz(ws.delta_[dc].data(), h, B);
-        dz.array() *= ws.d1_[l].leftCols(B).array();
-        if (m > 0) {
-            double* g = ws.gbar_[gc].data();  // dLoss/dAd_l, h x (in * m)
+        if (!grad) continue;
+        int gc = 0;
+        for (int l = L - 1; l >= 0; --l) {
+            const Index h = sizes[l + 1];
+            const Activation f = net.activation(l);
+            auto gW = net.weight_in(grad->data(), l);
+            double* g = ws.gbar_[gc].data();  // dLoss/dAd_l, h x (in * c)
             if (f != Activation::linear) {
                 // dLoss/d act'(z_l) = R, R_i = rowsum(Gbar_i . Zd_i); it enters
                 // dz through act''. Then Gbar <- act'(z_l) . Gbar = dLoss/dZd_l.
-                auto R = ws.rowsum_.topLeftCorner(h, m);
+                auto R = ws.rowsum_.topLeftCorner(h, c);
                 R.setZero();
-                const auto d1 = ws.d1_[l].leftCols(m).array();
+                const auto d1 = ws.d1_[l].middleCols(c0, c).array();
                 for (Index j = 0; j < in; ++j) {
-                    auto Gj = slice(g, h, in, m, j);
+                    auto Gj = slice(g, h, in, c, j);
                     if (l == 0)
                         R.array() += Gj.array().colwise() * net.weight(0).col(j).array();
                     else
-                        R.array() += Gj.array() * slice(ws.zdot_[l].data(), h, in, m, j).array();
+                        R.array() += Gj.array() * slice(ws.zdot_[l].data(), h, in, c, j).array();
                     Gj.array() *= d1;
                 }
-                add_second_derivative_term(f, ws.act_[l].leftCols(m), ws.d1_[l].leftCols(m), R,
-                                           dz.leftCols(m));
+                ws.extra_[l].middleCols(c0, c).setZero();
+                add_second_derivative_term(f, ws.act_[l].middleCols(c0, c),
+                                           ws.d1_[l].middleCols(c0, c), R,
+                                           ws.extra_[l].middleCols(c0, c));
             }
             if (l == 0) {
                 // Zd_1 = W_1 for every example: dLoss/dW_1 gains the sum of the blocks.
                 Eigen::Map<Vector>(gW.data(), h * in).noalias() +=
-                    MapM(g, h * in, m) * ws.ones_.head(m);
+                    MapM(g, h * in, c) * ws.ones_.head(c);
             } else {
-                const MapM Gl(g, h, mi);
-                gW.noalias() += Gl * ws.adot_[l - 1].leftCols(mi).transpose();
-                MapM Gn(ws.gbar_[1 - gc].data(), sizes[l], mi);
+                const MapM Gl(g, h, ci);
+                gW.noalias() += Gl * ws.adot_[l - 1].leftCols(ci).transpose();
+                MapM Gn(ws.gbar_[1 - gc].data(), sizes[l], ci);
                 Gn.noalias() = net.weight(l).transpose() * Gl;
                 gc = 1 - gc;
             }
         }
+    }
+
+    // Value residuals seed the ordinary backprop.
+    MapM dA(ws.delta_[0].data(), out, B);
+    dA = ws.act_[L - 1].leftCols(B) - batch.Y;
+    losses.value = dA.squaredNorm();
+    if (!grad) return losses;
+    dA *= 2.0;
+
+    int dc = 0;
+    for (int l = L - 1; l >= 0; --l) {
+        const Index h = sizes[l + 1];
+        auto gW = net.weight_in(grad->data(), l);
+        auto gb = net.bias_in(grad->data(), l);
+        MapM dz(ws.delta_[dc].data(), h, B);
+        dz.array() *= ws.d1_[l].leftCols(B).array();
+        if (m > 0 && net.activation(l) != Activation::linear) dz.leftCols(m) += ws.extra_[l].leftCols(m);
         if (l == 0)
             gW.noalias() += dz * batch.X.transpose();
         else

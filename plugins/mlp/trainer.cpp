@@ -11,59 +11,39 @@
 namespace ebnn::mlp {
 namespace {
 
-/// Mini-batch buffers; examples with slope weight > 0 go first.
-struct Gather {
-    Matrix X, Y, S;
-    Vector alpha;
-    Index count = 0, slope_count = 0;
+/// Evaluation works in chunks of this many examples, whatever the batch size,
+/// so mean_losses and the fit loop agree bit for bit.
+constexpr Index kEvalChunk = 256;
 
-    void reserve(const ScaledData& d, Index capacity) {
-        X.resize(d.X.rows(), capacity);
-        Y.resize(d.Y.rows(), capacity);
-        S.resize(d.has_slopes() ? d.S.rows() : 0, d.has_slopes() ? capacity : 0);
-        alpha.resize(d.has_slopes() ? capacity : 0);
-    }
-
-    void fill(const ScaledData& d, const Index* idx, Index n) {
-        count = n;
-        slope_count = 0;
-        if (d.has_slopes())
-            for (Index k = 0; k < n; ++k)
-                if (d.alpha[idx[k]] > 0) {
-                    X.col(slope_count) = d.X.col(idx[k]);
-                    Y.col(slope_count) = d.Y.col(idx[k]);
-                    S.col(slope_count) = d.S.col(idx[k]);
-                    alpha[slope_count] = d.alpha[idx[k]];
-                    ++slope_count;
-                }
-        Index c = slope_count;
-        for (Index k = 0; k < n; ++k)
-            if (!d.has_slopes() || !(d.alpha[idx[k]] > 0)) {
-                X.col(c) = d.X.col(idx[k]);
-                Y.col(c) = d.Y.col(idx[k]);
-                ++c;
-            }
-    }
-
-    Batch batch() const {
-        return {X.leftCols(count), Y.leftCols(count), S.leftCols(slope_count),
-                alpha.head(slope_count)};
-    }
-};
-
-/// Mean losses over `idx`, in chunks of the workspace's capacity.
-Losses evaluate(const Network& net, const ScaledData& d, const std::vector<Index>& idx,
-                Gather& g, GradientWorkspace& ws) {
+/// Mean losses over `idx`, in chunks of kEvalChunk (ws and g hold that many).
+Losses evaluate(const Network& net, const DataView& d, const std::vector<Index>& idx, Gather& g,
+                GradientWorkspace& ws) {
     Losses sum;
-    for (std::size_t start = 0; start < idx.size(); start += static_cast<std::size_t>(ws.capacity())) {
-        const Index n = std::min<Index>(ws.capacity(), static_cast<Index>(idx.size() - start));
+    for (std::size_t start = 0; start < idx.size(); start += static_cast<std::size_t>(kEvalChunk)) {
+        const Index n = std::min<Index>(kEvalChunk, static_cast<Index>(idx.size() - start));
         g.fill(d, idx.data() + start, n);
-        const Losses l = batch_loss(net, g.batch(), ws, nullptr);
+        const Losses l = batch_loss(net, g.batch(d), ws, nullptr);
         sum.value += l.value;
         sum.slope += l.slope;
     }
     const auto n = static_cast<double>(std::max<std::size_t>(1, idx.size()));
     return {sum.value / n, sum.slope / n};
+}
+
+bool same_options(const OptimizerOptions& a, const OptimizerOptions& b) {
+    return a.kind == b.kind && a.learning_rate == b.learning_rate && a.momentum == b.momentum &&
+           a.beta1 == b.beta1 && a.beta2 == b.beta2 && a.epsilon == b.epsilon;
+}
+
+/// A zero-state optimizer, reused when it fits.
+Optimizer& fresh_optimizer(TrainScratch& s, const OptimizerOptions& o, Index size) {
+    if (s.optimizer && s.optimizer->size() == size && same_options(s.optimizer_options, o)) {
+        s.optimizer->reset();
+    } else {
+        s.optimizer = make_optimizer(o, size);
+        s.optimizer_options = o;
+    }
+    return *s.optimizer;
 }
 
 void require_finite(double loss, int epoch, const char* what) {
@@ -76,34 +56,85 @@ void require_finite(double loss, int epoch, const char* what) {
 
 }  // namespace
 
-Losses mean_losses(const Network& net, const ScaledData& data, const std::vector<Index>& idx) {
-    if (idx.empty()) return {};
-    const Index capacity = std::min<Index>(256, static_cast<Index>(idx.size()));
-    GradientWorkspace ws;
-    ws.reserve(net, capacity, data.has_slopes());
-    Gather gather;
-    gather.reserve(data, capacity);
-    return evaluate(net, data, idx, gather, ws);
+void Gather::reserve(const DataView& d, Index capacity) {
+    if (X_.rows() != d.X.rows() || X_.cols() < capacity) X_.resize(d.X.rows(), capacity);
+    if (Y_.rows() != d.Y.rows() || Y_.cols() < capacity) Y_.resize(d.Y.rows(), capacity);
+    if (d.has_slopes() && alpha_.size() < capacity) {
+        alpha_.resize(capacity);
+        columns_.resize(static_cast<std::size_t>(capacity));
+    }
 }
 
-FitReport train(Network& net, const ScaledData& data, const std::vector<Index>& train_idx,
+void Gather::fill(const DataView& d, const Index* idx, Index n) {
+    count_ = n;
+    slope_count_ = 0;
+    if (d.has_slopes())
+        for (Index k = 0; k < n; ++k)
+            if (d.alpha[idx[k]] > 0) {
+                X_.col(slope_count_) = d.X.col(idx[k]);
+                Y_.col(slope_count_) = d.Y.col(idx[k]);
+                alpha_[slope_count_] = d.alpha[idx[k]];
+                columns_[static_cast<std::size_t>(slope_count_)] = idx[k];
+                ++slope_count_;
+            }
+    Index c = slope_count_;
+    for (Index k = 0; k < n; ++k)
+        if (!d.has_slopes() || !(d.alpha[idx[k]] > 0)) {
+            X_.col(c) = d.X.col(idx[k]);
+            Y_.col(c) = d.Y.col(idx[k]);
+            ++c;
+        }
+}
+
+Batch Gather::batch(const DataView& d) const {
+    return {X_.leftCols(count_), Y_.leftCols(count_), d.S, alpha_.head(slope_count_),
+            columns_.data()};
+}
+
+Losses mean_losses(const Network& net, const DataView& data, const std::vector<Index>& idx,
+                   TrainScratch& scratch) {
+    if (idx.empty()) return {};
+    const Index capacity = std::min<Index>(kEvalChunk, static_cast<Index>(idx.size()));
+    scratch.ws.reserve(net, capacity, data.has_slopes());
+    scratch.gather.reserve(data, capacity);
+    return evaluate(net, data, idx, scratch.gather, scratch.ws);
+}
+
+Losses mean_losses(const Network& net, const DataView& data, const std::vector<Index>& idx) {
+    TrainScratch scratch;
+    return mean_losses(net, data, idx, scratch);
+}
+
+FitReport train(Network& net, const DataView& data, const std::vector<Index>& train_idx,
                 const std::vector<Index>& validation, const TrainOptions& options, Rng& shuffle) {
+    TrainScratch scratch;
+    return train(net, data, train_idx, validation, options, shuffle, scratch);
+}
+
+FitReport train(Network& net, const DataView& data, const std::vector<Index>& train_idx,
+                const std::vector<Index>& validation, const TrainOptions& options, Rng& shuffle,
+                TrainScratch& scratch) {
     FitReport report;
     report.validation_loss = std::numeric_limits<double>::quiet_NaN();
     if (train_idx.empty()) return report;
 
-    const Index capacity = std::min<Index>(options.batch_size, static_cast<Index>(train_idx.size()));
-    GradientWorkspace ws;
-    ws.reserve(net, capacity, data.has_slopes());
-    Gather gather;
-    gather.reserve(data, capacity);
-    auto optimizer = make_optimizer(options.optimizer, net.num_parameters());
-    Vector grad(net.num_parameters());
-    std::vector<Index> order = train_idx;
+    const auto count = [](const std::vector<Index>& v) { return static_cast<Index>(v.size()); };
+    const Index capacity = std::min<Index>(options.batch_size, count(train_idx));
+    const Index eval = std::min<Index>(kEvalChunk, std::max(count(train_idx), count(validation)));
+    GradientWorkspace& ws = scratch.ws;
+    Gather& gather = scratch.gather;
+    ws.reserve(net, std::max(capacity, eval), data.has_slopes());
+    gather.reserve(data, std::max(capacity, eval));
+    Optimizer& optimizer = fresh_optimizer(scratch, options.optimizer, net.num_parameters());
+    Vector& grad = scratch.grad;
+    grad.resize(net.num_parameters());
+    std::vector<Index>& order = scratch.order;
+    order.assign(train_idx.begin(), train_idx.end());
 
     const bool stop_early = !validation.empty();
     double best = std::numeric_limits<double>::infinity();
-    Vector best_params = net.parameters();
+    Vector& best_params = scratch.best_params;
+    best_params = net.parameters();
     int since_best = 0;
 
     for (int epoch = 1; epoch <= options.epochs; ++epoch) {
@@ -113,10 +144,10 @@ FitReport train(Network& net, const ScaledData& data, const std::vector<Index>& 
             const Index n = std::min<Index>(capacity, static_cast<Index>(order.size() - start));
             gather.fill(data, order.data() + start, n);
             grad.setZero();
-            const Losses l = batch_loss(net, gather.batch(), ws, &grad);
+            const Losses l = batch_loss(net, gather.batch(data), ws, &grad);
             epoch_loss += l.value + l.slope;
             grad /= static_cast<double>(n);  // the gradient of the batch mean
-            optimizer->step(net.parameters(), grad);
+            optimizer.step(net.parameters(), grad);
         }
         require_finite(epoch_loss, epoch, "training");
         report.epochs = epoch;

@@ -21,23 +21,28 @@ void __libc_free(void*);
 
 namespace {
 std::atomic<long> allocations{0};
+std::atomic<long> bytes{0};  // requested by malloc, calloc, realloc, memalign
 }
 
 extern "C" {
 void* malloc(std::size_t n) {
     allocations.fetch_add(1, std::memory_order_relaxed);
+    bytes.fetch_add(static_cast<long>(n), std::memory_order_relaxed);
     return __libc_malloc(n);
 }
 void* calloc(std::size_t n, std::size_t size) {
     allocations.fetch_add(1, std::memory_order_relaxed);
+    bytes.fetch_add(static_cast<long>(n * size), std::memory_order_relaxed);
     return __libc_calloc(n, size);
 }
 void* realloc(void* p, std::size_t n) {
     allocations.fetch_add(1, std::memory_order_relaxed);
+    bytes.fetch_add(static_cast<long>(n), std::memory_order_relaxed);
     return __libc_realloc(p, n);
 }
 void* memalign(std::size_t alignment, std::size_t n) {
     allocations.fetch_add(1, std::memory_order_relaxed);
+    bytes.fetch_add(static_cast<long>(n), std::memory_order_relaxed);
     return __libc_memalign(alignment, n);
 }
 void* aligned_alloc(std::size_t alignment, std::size_t n) { return memalign(alignment, n); }
@@ -93,4 +98,65 @@ TEST_CASE("mlp: const methods and gradient steps do not allocate") {
         opt->step(net.parameters(), grad);
     }
     CHECK(allocations.load() - start_step == 0);
+}
+
+namespace {
+
+/// n examples with slopes on every other one (so the slope path, the split
+/// and the scaling are all exercised).
+ebnn::TrainingSet slope_data(Index n, std::uint64_t seed) {
+    auto d = offset_data(6, 3, n, seed);
+    d.allocate_slopes();
+    ebnn::Rng rng(seed + 1);
+    for (Index j = 0; j < n; ++j) {
+        d.slopes.col(j) = random_vector(rng, 18, -1.0, 1.0);
+        d.slope_weights[j] = j % 2 ? 0.5 : 0.0;
+    }
+    return d;
+}
+
+struct Count {
+    long calls, bytes;
+};
+
+Count allocations_of_fit(ebnn::Approximator& model, const ebnn::TrainingSet& data) {
+    const long calls = allocations.load(), start = ::bytes.load();
+    model.fit(data);
+    return {allocations.load() - calls, ::bytes.load() - start};
+}
+
+}  // namespace
+
+TEST_CASE("mlp: repeated fits reuse their buffers") {
+    // The fit loop allocates nothing per batch or epoch, and a fit like an
+    // earlier one only makes its few fixed-size allocations (index lists,
+    // network copies), however many examples, epochs or batches it has.
+    for (const nlohmann::json& params : {nlohmann::json{{"hidden", {7, 5}}},
+                                         nlohmann::json{{"hidden", {7}}, {"scale_inputs", false},
+                                                        {"scale_outputs", false},
+                                                        {"validation_fraction", 0.0}}}) {
+        CAPTURE(params.dump());
+        auto p = params;
+        p["epochs"] = 3;
+        auto few = make(6, 3, p);
+        p["epochs"] = 30;
+        auto many = make(6, 3, p);
+        p["batch_size"] = 1024;
+        auto full = make(6, 3, p);
+        const auto small = slope_data(40, 3), large = slope_data(400, 4);
+        for (auto* model : {few.get(), many.get(), full.get()}) {
+            model->fit(large);  // grows the buffers
+            model->fit(small);
+        }
+        // Fixed-size: far less than one copy of the 400 examples' slopes (58 kB).
+        const Count steady = allocations_of_fit(*few, small);
+        CAPTURE(steady.calls, steady.bytes);
+        CHECK(steady.calls < 60);
+        CHECK(steady.bytes < 8000);
+        for (const Count c : {allocations_of_fit(*few, large), allocations_of_fit(*many, large),
+                              allocations_of_fit(*full, large), allocations_of_fit(*full, small)}) {
+            CHECK(c.calls == steady.calls);  // whatever the size, epochs (10x) or batches (one of all)
+            CHECK(c.bytes == steady.bytes);
+        }
+    }
 }

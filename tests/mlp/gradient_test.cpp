@@ -125,3 +125,56 @@ TEST_CASE("mlp: fitting non-standard data makes the scaling active") {
     const Vector x = (Vector(4) << 1.0, 2.0, 3.0, 4.0).finished();
     CHECK(ebnn::relative_error(model.jacobian_at(x), ebnn::numerical_jacobian(model, x, 1e-6)) < 1e-6);
 }
+
+TEST_CASE("mlp: batches larger than the tangent chunk sum their examples' gradients") {
+    // 100 inputs x 90 units: the slope path runs 4 examples at a time, so a
+    // batch of 10 slope examples takes three chunks; slope targets are named
+    // by column (slope_columns) in a larger, permuted set.
+    Network net({100, 90, 3}, Activation::tanh, Activation::linear);
+    ebnn::Rng rng(17);
+    net.initialize(rng, 2.0);
+    const Index B = 12, m = 10;
+    const Data data = batch_data(net, B, rng);
+    Matrix S_all = Matrix::Zero(data.S.rows(), 2 * B);  // example i's target in column 2i+1
+    std::vector<Index> columns(static_cast<std::size_t>(m));
+    for (Index i = 0; i < m; ++i) {
+        S_all.col(2 * i + 1) = data.S.col(i);
+        columns[static_cast<std::size_t>(i)] = 2 * i + 1;
+    }
+    const ebnn::mlp::Batch batch{data.X, data.Y, S_all, data.alpha.head(m), columns.data()};
+    ebnn::mlp::GradientWorkspace ws;
+    ws.reserve(net, B, true);
+    REQUIRE(ws.chunk() == 4);
+    Vector grad = Vector::Zero(net.num_parameters());
+    const auto losses = ebnn::mlp::batch_loss(net, batch, ws, &grad);
+
+    Vector sum = Vector::Zero(net.num_parameters());
+    ebnn::mlp::Losses single_sum;
+    for (Index j = 0; j < B; ++j) {
+        const Index mj = j < m ? 1 : 0;
+        const auto l = ebnn::mlp::batch_loss(
+            net, {data.X.col(j), data.Y.col(j), data.S.col(j).head(mj * data.S.rows()).reshaped(data.S.rows(), mj),
+                  data.alpha.segment(j, mj)},
+            ws, &sum);
+        single_sum.value += l.value;
+        single_sum.slope += l.slope;
+    }
+    CHECK(losses.value == Approx(single_sum.value).epsilon(1e-12));
+    CHECK(losses.slope == Approx(single_sum.slope).epsilon(1e-12));
+    CHECK(losses.slope > 0);
+    CHECK(ebnn::relative_error(grad, sum) < 1e-12);
+
+    // And the batch gradient is the loss's derivative: central differences
+    // along a few random directions (a full finite-difference gradient of
+    // 9k weights would be slow).
+    Network probe = net;
+    for (int k = 0; k < 3; ++k) {
+        const Vector dir = random_vector(rng, net.num_parameters(), -1.0, 1.0).normalized();
+        const double h = 1e-5;
+        probe.parameters() = net.parameters() + h * dir;
+        const double up = total_loss(probe, batch, ws);
+        probe.parameters() = net.parameters() - h * dir;
+        const double down = total_loss(probe, batch, ws);
+        CHECK((up - down) / (2 * h) == Approx(grad.dot(dir)).epsilon(1e-6));
+    }
+}
