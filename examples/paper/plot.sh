@@ -11,7 +11,17 @@ cd "$dir"
 ncols() { head -1 "$1" | awk -F, '{ print NF }'; }
 term="set terminal pngcairo size 900,600 noenhanced font 'Sans,11'
 set datafile separator ','
-set key autotitle columnhead"
+set key autotitle columnhead
+set linetype 1 lc rgb '#e41a1c' lw 1
+set linetype 2 lc rgb '#ff7f00' lw 1
+set linetype 3 lc rgb '#c9b800' lw 1
+set linetype 4 lc rgb '#4daf4a' lw 1
+set linetype 5 lc rgb '#17becf' lw 1
+set linetype 6 lc rgb '#377eb8' lw 1
+set linetype 7 lc rgb '#984ea3' lw 1
+set linetype 8 lc rgb '#a65628' lw 1
+set linetype 9 lc rgb '#000000' lw 1
+set linetype cycle 9"
 
 if [[ -f fig13-runs.csv ]]; then
     n=$(ncols fig13-runs.csv)

@@ -13,12 +13,14 @@
 #               <runs>/domain-theory-cache and reused by every later run
 #   --results   tables and plots (default: examples/paper/results/{quick,full})
 #   --threads   runs in parallel (default 2)
+#   --seeds     comma list of run seeds replacing every config's (e.g. 1,2,...,10
+#               for tighter averages than the paper's 3 runs)
 #   --only      comma list of steps: fig13,fig15,fig17,fig15-delta-max,xavier,
 #               generalize,tables (default: all)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/../.." && pwd)
-mode=full build=${EBNN_BUILD:-$repo/build} runs="" results="" threads=2 only="fig13,fig15,fig17,fig15-delta-max,xavier,generalize,tables"
+mode=full build=${EBNN_BUILD:-$repo/build} runs="" results="" threads=2 seeds="" only="fig13,fig15,fig17,fig15-delta-max,xavier,generalize,tables"
 while [[ $# -gt 0 ]]; do
     case $1 in
         --quick) mode=quick ;;
@@ -27,7 +29,8 @@ while [[ $# -gt 0 ]]; do
         --results) results=$2; shift ;;
         --threads) threads=$2; shift ;;
         --only) only=$2; shift ;;
-        -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        --seeds) seeds=$2; shift ;;
+        -h|--help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
         *) echo "reproduce.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     esac
     shift
@@ -42,8 +45,8 @@ mkdir -p "$runs" "$results"
 want() { [[ ,$only, == *,$1,* ]]; }
 log=$runs/reproduce.log
 run() {  # run NAME CONFIG: one `ebnn run`, its output kept in the run folder's log
-    echo "== $(date -u +%H:%M:%S) ebnn run $2 --out $runs/$1 --threads $threads" | tee -a "$log"
-    "$ebnn" run "$2" --out "$runs/$1" --threads "$threads" --quiet | tee -a "$log"
+    echo "== $(date -u +%H:%M:%S) ebnn run $2 --out $runs/$1 --threads $threads ${seeds:+--seeds $seeds}" | tee -a "$log"
+    "$ebnn" run "$2" --out "$runs/$1" --threads "$threads" ${seeds:+--seeds "$seeds"} --quiet | tee -a "$log"
 }
 t0=$(date +%s)
 want fig13 && run fig13 "$configs/fig13.json"
@@ -58,7 +61,7 @@ if want generalize; then
     if [[ -x $gen ]]; then
         echo "== $(date -u +%H:%M:%S) ebnn-paper-generalize $configs/xavier-static.json $here/configs/xavier-generalization-tests.json" | tee -a "$log"
         "$gen" "$configs/xavier-static.json" "$here/configs/xavier-generalization-tests.json" \
-            "$runs/xavier-generalize.csv" --threads "$threads" | tee -a "$log"
+            "$runs/xavier-generalize.csv" --threads "$threads" ${seeds:+--seeds "$seeds"} | tee -a "$log"
     else
         echo "reproduce.sh: $gen not built; skipping the generalization tests" | tee -a "$log" >&2
     fi
@@ -68,7 +71,7 @@ if want tables; then
     "$here/plot.sh" "$results" "[$mode]" || true
     {
         echo "mode: $mode"
-        echo "command: examples/paper/reproduce.sh $([[ $mode == quick ]] && echo --quick) --threads $threads --only $only"
+        echo "command: examples/paper/reproduce.sh $([[ $mode == quick ]] && echo --quick) --threads $threads ${seeds:+--seeds $seeds }--only $only"
         echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
         echo "commit: $(git -C "$repo" rev-parse --short HEAD 2> /dev/null || echo unknown)"
         echo "ebnn: $("$ebnn" --version 2> /dev/null || echo unknown)"

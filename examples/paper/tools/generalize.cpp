@@ -7,7 +7,7 @@
 // training part equals `ebnn run` of the same config) and, after the last
 // episode, evaluates each (variant, seed) under every test condition.
 //
-//   ebnn-paper-generalize EXPERIMENT.json CONDITIONS.json OUT.csv [--threads N]
+//   ebnn-paper-generalize EXPERIMENT.json CONDITIONS.json OUT.csv [--threads N] [--seeds a,b,...]
 //
 // CONDITIONS.json: {"conditions": [{"name": "...", "params": {...}}, ...]};
 // "params" replace the environment's params at test time (validated by the
@@ -20,6 +20,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -154,14 +155,23 @@ std::vector<Condition> load_conditions(const fs::path& file, const json& train_p
 int main(int argc, char** argv) {
     std::vector<std::string> args(argv + 1, argv + argc);
     int threads = 1;
-    for (std::size_t i = 0; i + 1 < args.size(); ++i)
+    std::vector<std::uint64_t> seeds;  // empty: the config's
+    for (std::size_t i = 0; i + 1 < args.size();) {
         if (args[i] == "--threads") {
             threads = std::max(1, std::atoi(args[i + 1].c_str()));
-            args.erase(args.begin() + static_cast<long>(i), args.begin() + static_cast<long>(i) + 2);
-            break;
+        } else if (args[i] == "--seeds") {
+            std::stringstream list(args[i + 1]);
+            for (std::string part; std::getline(list, part, ',');)
+                if (!part.empty()) seeds.push_back(std::stoull(part));
+        } else {
+            ++i;
+            continue;
         }
+        args.erase(args.begin() + static_cast<long>(i), args.begin() + static_cast<long>(i) + 2);
+    }
     if (args.size() != 3) {
-        std::cerr << "usage: ebnn-paper-generalize EXPERIMENT.json CONDITIONS.json OUT.csv [--threads N]\n";
+        std::cerr << "usage: ebnn-paper-generalize EXPERIMENT.json CONDITIONS.json OUT.csv [--threads N] "
+                     "[--seeds a,b,...]\n";
         return 2;
     }
     try {
@@ -179,7 +189,7 @@ int main(int argc, char** argv) {
         };
         std::vector<Job> jobs;
         for (const auto& v : config.variants)
-            for (auto s : config.seeds) jobs.push_back({&v, s});
+            for (auto s : seeds.empty() ? config.seeds : seeds) jobs.push_back({&v, s});
         std::vector<std::string> rows(jobs.size());
         std::atomic<std::size_t> next{0};
         std::exception_ptr error;
