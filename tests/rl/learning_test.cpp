@@ -69,20 +69,26 @@ TEST_CASE("EBNN beats induction over the first episodes with a nearest-neighbour
     CHECK(serial == mean);
 }
 
-// Known gap, so tagged [!mayfail] (reported, not gating): with the mlp Q
-// (Tangent-Prop slope fitting in standardised units) EBNN is not reliably
-// better than induction here. Measured with 6 seeds x 30 episodes, mean test
-// success EBNN vs induction: 0.10 vs 0.24 (scale_outputs false, delta_max 0.1,
-// slope_clip 300); 0.15 vs 0.14 (scale_outputs true, delta_max 0.05); with an
-// earlier mlp version 0.22 vs 0.05. The paper, too, found nearest neighbour
-// better than backpropagation for Q in this task.
-TEST_CASE("EBNN beats induction over the first episodes with an mlp Q", "[!mayfail]") {
+// Backpropagation Q (4-8-1 per action). Each refit starts from the initial
+// weights (warm_start false) and runs all its epochs on every example
+// (validation_fraction 0): with a held-out split of a few examples the fits
+// stopped after `patience` epochs and restored epoch-1 weights, so the Q nets
+// barely learned (EBNN 0.10 vs induction 0.24). The target slopes are mostly
+// at the clip (2-3 Q/100 per observation unit, steeper than |Q| <= 1 allows
+// over the unit range), so slope_clip 50 and delta_max 0.03 keep the slope
+// term to the examples the domain theory explains well. Measured with these
+// settings (mean test success, 30 episodes), EBNN vs induction: seeds 1-6
+// 0.34 vs 0.27, 7-12 0.28 vs 0.19, 13-18 0.38 vs 0.27, 19-24 0.27 vs 0.19.
+TEST_CASE("EBNN beats induction over the first episodes with an mlp Q") {
     PluginRegistry registry;
-    // Unscaled outputs: with standardised outputs the slope term's weight
-    // depends on the spread of the current targets, not on alpha alone.
     const json q = {{"plugin", "mlp"},
-                    {"params", {{"hidden", {8}}, {"epochs", 100}, {"patience", 20}, {"scale_outputs", false}}}};
-    const auto mean = compare(q, 0.1, 300.0, registry);
+                    {"params",
+                     {{"hidden", {8}},
+                      {"epochs", 200},
+                      {"validation_fraction", 0},
+                      {"warm_start", false},
+                      {"scale_outputs", false}}}};
+    const auto mean = compare(q, 0.03, 50.0, registry);
     WARN("mlp Q: mean test success over " << kEpisodes << " episodes x " << kSeeds.size()
                                             << " seeds: EBNN " << mean.at("ebnn") << ", induction "
                                             << mean.at("induction"));
