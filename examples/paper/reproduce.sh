@@ -18,6 +18,7 @@
 #   --only      comma list of steps: fig13,fig15,fig17,fig15-delta-max,xavier,
 #               generalize,tables (default: all)
 set -euo pipefail
+invocation="examples/paper/reproduce.sh $*"
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/../.." && pwd)
 mode=full build=${EBNN_BUILD:-$repo/build} runs="" results="" threads=2 seeds="" only="fig13,fig15,fig17,fig15-delta-max,xavier,generalize,tables"
@@ -71,7 +72,8 @@ if want tables; then
     "$here/plot.sh" "$results" "[$mode]" || true
     {
         echo "mode: $mode"
-        echo "command: examples/paper/reproduce.sh $([[ $mode == quick ]] && echo --quick) --threads $threads ${seeds:+--seeds $seeds }--only $only"
+        echo "command: $invocation"
+        echo "steps: $only; threads: $threads; seeds: ${seeds:-as in the configs}"
         echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
         echo "commit: $(git -C "$repo" rev-parse --short HEAD 2> /dev/null || echo unknown)"
         echo "ebnn: $("$ebnn" --version 2> /dev/null || echo unknown)"
