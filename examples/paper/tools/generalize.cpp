@@ -177,7 +177,12 @@ int main(int argc, char** argv) {
     try {
         PluginRegistry registry;
         const auto config = experiment::load_experiment(args[0], registry);
-        const auto conditions = load_conditions(args[1], config.resolved["environment"]["params"]);
+        auto conditions = load_conditions(args[1], config.resolved["environment"]["params"]);
+        // Check every test world before spending time on training.
+        const auto env_plugin = config.resolved["environment"]["plugin"].get<std::string>();
+        for (std::size_t i = 1; i < conditions.size(); ++i)
+            conditions[i].params = registry.resolve_params(
+                env_plugin, conditions[i].params, fmt::format("{}: /conditions/{}/params", args[1], i - 1));
         const fs::path out = args[2];
         fs::path cache_root = config.resolved["domain_theory"]["cache_dir"].get<std::string>();
         if (cache_root.empty()) cache_root = fs::absolute(out).parent_path() / "domain-theory-cache";
