@@ -50,16 +50,7 @@ const CommandRegistration registration{"train-domain-theory", [](CLI::App& app, 
         if (!dt["path"].get<std::string>().empty())
             throw ebnn::ConfigError(args->config + ": " + variant->origin.at("domain_theory") +
                               "/path: this domain theory is loaded, not trained");
-        experiment::DomainTheorySettings s;
-        s.env_plugin = c["environment"]["plugin"].get<std::string>();
-        s.env_params = c["environment"]["params"];
-        s.plugin = dt["plugin"].get<std::string>();
-        s.params = dt["params"];
-        s.examples_per_action = dt["examples_per_action"].get<int>();
-        s.test_examples_per_action = dt["test_examples_per_action"].get<int>();
-        s.walk_length = dt["walk_length"].get<int>();
-        s.payoff_scale = dt["payoff_scale"].get<double>();
-        s.seed = derive_seed(args->seed, "domain_theory");
+        const auto s = experiment::DomainTheorySettings::from_config(c, args->seed);
         const auto trained = experiment::train_domain_theory(s, registry, args->out);
         std::cout << fmt::format("trained {} action models ({} '{}', {} examples each): test RMS {:.5f}\n",
                                  config.action_count, "approximator", s.plugin, s.examples_per_action,

@@ -36,6 +36,21 @@ ApproximatorSpec action_model_spec(const DomainTheorySettings& s, Index obs_dim,
 
 }  // namespace
 
+DomainTheorySettings DomainTheorySettings::from_config(const json& config, std::uint64_t run_seed) {
+    const json& dt = config.at("domain_theory");
+    DomainTheorySettings s;
+    s.env_plugin = config.at("environment").at("plugin").get<std::string>();
+    s.env_params = config.at("environment").at("params");
+    s.plugin = dt.at("plugin").get<std::string>();
+    s.params = dt.at("params");
+    s.examples_per_action = dt.at("examples_per_action").get<int>();
+    s.test_examples_per_action = dt.at("test_examples_per_action").get<int>();
+    s.walk_length = dt.at("walk_length").get<int>();
+    s.payoff_scale = dt.at("payoff_scale").get<double>();
+    s.seed = derive_seed(run_seed, "domain_theory");
+    return s;
+}
+
 json DomainTheorySettings::to_json() const {
     return {{"environment", {{"plugin", env_plugin}, {"params", env_params}}},
             {"approximator", {{"plugin", plugin}, {"params", params}}},

@@ -177,17 +177,7 @@ RunResult run_single(const ExperimentConfig& config, const Variant& variant, std
             const DomainTheoryExpectation expected{env_plugin, c["environment"]["params"], n, A};
             theory = load_domain_theory(path, registry, expected, at + variant.origin.at("domain_theory") + "/path");
         } else {
-            DomainTheorySettings s;
-            s.env_plugin = env_plugin;
-            s.env_params = c["environment"]["params"];
-            s.plugin = dt["plugin"].get<std::string>();
-            s.params = dt["params"];
-            s.examples_per_action = dt["examples_per_action"].get<int>();
-            s.test_examples_per_action = dt["test_examples_per_action"].get<int>();
-            s.walk_length = dt["walk_length"].get<int>();
-            s.payoff_scale = dt["payoff_scale"].get<double>();
-            s.seed = derive_seed(seed, "domain_theory");
-            theory = cache.get(s);
+            theory = cache.get(DomainTheorySettings::from_config(c, seed));
         }
         models = theory.models;
         result.domain_theory_rms = theory.test_rms;

@@ -34,6 +34,10 @@ struct DomainTheorySettings {
     double payoff_scale = 100.0;
     std::uint64_t seed = 0;  ///< the run's "domain_theory" stream
 
+    /// From a resolved experiment (variant) config: its "environment" and
+    /// "domain_theory" blocks, with the run's "domain_theory" seed stream.
+    static DomainTheorySettings from_config(const nlohmann::json& config, std::uint64_t run_seed);
+
     nlohmann::json to_json() const;
     /// Hex digest of to_json(): the cache key.
     std::string key() const;
