@@ -8,7 +8,8 @@ ebnn_add_test(NAME test_rl SOURCES
   domain_theory_test.cpp
   determinism_test.cpp
   learning_test.cpp
-  q_function_test.cpp)
+  q_function_test.cpp
+  conditions_test.cpp)
 foreach(dep ebnn_test_plugins ebnn-mlp ebnn-nearest ebnn-simworld)
   if(TARGET ${dep})
     add_dependencies(test_rl ${dep})

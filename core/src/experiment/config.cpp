@@ -133,6 +133,31 @@ ExperimentConfig parse_experiment(const json& document, const std::string& label
 
         make_arbitration(arbitration_block(merged["arbitration"]), at + variant.origin["arbitration"]);
 
+        // Test worlds: checked (params and dimensions) before anything is trained.
+        auto& conditions = merged["evaluation"]["conditions"];
+        const bool own_conditions = v.contains("evaluation") && v["evaluation"].contains("conditions");
+        const std::string cond_origin =
+            (own_conditions ? "/variants/" + std::to_string(i) + "/evaluation" : std::string("/evaluation")) +
+            "/conditions/";
+        for (std::size_t k = 0; k < conditions.size(); ++k) {
+            const std::string cat = at + cond_origin + std::to_string(k);
+            const auto cname = conditions[k]["name"].get<std::string>();
+            if (cname == "training")
+                throw ConfigError(cat + "/name: 'training' names the training world, which is always reported");
+            for (std::size_t j = 0; j < k; ++j)
+                if (conditions[j]["name"] == cname)
+                    throw ConfigError(cat + "/name: condition name '" + cname + "' is used twice");
+            auto& params = conditions[k]["params"];
+            params = registry.resolve_params(env_plugin, params, cat + "/params");
+            const auto env = registry.create_environment(env_plugin, params, cat + "/params");
+            if (env->observation_dim() != config.observation_dim || env->action_count() != config.action_count)
+                throw DimensionError(cat + "/params: the test world has " + std::to_string(env->observation_dim()) +
+                                     " observations and " + std::to_string(env->action_count()) +
+                                     " actions, but the training world " + std::to_string(config.observation_dim) +
+                                     " and " + std::to_string(config.action_count) +
+                                     "; the learned Q cannot be tested there");
+        }
+
         auto& dt = merged["domain_theory"];
         variant.config = merged;
         if (variant.uses_domain_theory()) {

@@ -63,7 +63,7 @@ double mean_of(const std::vector<EpisodeRecord>& e, std::size_t from, double Epi
 
 json run_summary(const RunResult& r) {
     const std::size_t last = r.episodes.size() > 10 ? r.episodes.size() - 10 : 0;
-    return {{"seed", r.seed},
+    json out = {{"seed", r.seed},
             {"mean_test_success", mean_of(r.episodes, 0, &EpisodeRecord::test_success)},
             {"final_test_success", mean_of(r.episodes, last, &EpisodeRecord::test_success)},
             {"final_test_mean_steps", mean_of(r.episodes, last, &EpisodeRecord::test_mean_steps)},
@@ -71,6 +71,30 @@ json run_summary(const RunResult& r) {
             {"domain_theory_rms", r.domain_theory_rms >= 0 ? json(r.domain_theory_rms) : json()},
             {"domain_theory", r.domain_theory_dir},
             {"seconds", r.seconds}};
+    if (!r.conditions.empty()) {
+        json conditions = json::array();
+        for (const auto& c : r.conditions)
+            conditions.push_back(
+                {{"name", c.name}, {"test_success", c.test_success}, {"test_mean_steps", c.test_mean_steps}});
+        out["conditions"] = conditions;
+    }
+    return out;
+}
+
+// Per condition of one variant: the mean over its runs (config order).
+json condition_means(const std::vector<const RunResult*>& runs) {
+    json out = json::array();
+    if (runs.empty() || runs.front()->conditions.empty()) return out;
+    for (std::size_t k = 0; k < runs.front()->conditions.size(); ++k) {
+        double success = 0, steps = 0;
+        for (const auto* r : runs) success += r->conditions[k].test_success, steps += r->conditions[k].test_mean_steps;
+        const double n = static_cast<double>(runs.size());
+        out.push_back({{"name", runs.front()->conditions[k].name},
+                       {"runs", runs.size()},
+                       {"test_success", success / n},
+                       {"test_mean_steps", steps / n}});
+    }
+    return out;
 }
 
 json make_summary(const ExperimentConfig& config, const std::vector<RunResult>& runs, double total_seconds,
@@ -80,8 +104,10 @@ json make_summary(const ExperimentConfig& config, const std::vector<RunResult>& 
         json per_run = json::array();
         double sums[5] = {0, 0, 0, 0, 0}, rms = 0, secs = 0;
         int n = 0, n_rms = 0;
+        std::vector<const RunResult*> own;
         for (const auto& r : runs) {
             if (r.variant != v.name) continue;
+            own.push_back(&r);
             const json s = run_summary(r);
             per_run.push_back(s);
             sums[0] += s["mean_test_success"].get<double>();
@@ -93,7 +119,7 @@ json make_summary(const ExperimentConfig& config, const std::vector<RunResult>& 
             ++n;
         }
         const double d = n > 0 ? n : 1;
-        variants.push_back({{"name", v.name},
+        json entry = {{"name", v.name},
                             {"arbitration", make_arbitration(arbitration_block(v.config["arbitration"]))->describe()},
                             {"q_function", v.config["q_function"]["plugin"]},
                             {"episodes", v.config["learner"]["episodes"]},
@@ -104,14 +130,18 @@ json make_summary(const ExperimentConfig& config, const std::vector<RunResult>& 
                             {"mean_alpha", sums[3] / d},
                             {"domain_theory_rms", n_rms > 0 ? json(rms / n_rms) : json()},
                             {"seconds", secs},
-                            {"per_run", per_run}});
+                            {"per_run", per_run}};
+        if (const json means = condition_means(own); !means.empty()) entry["conditions"] = means;
+        variants.push_back(entry);
     }
     return {{"experiment", config.name},
             {"config", config.file.string()},
             {"measures",
              {{"mean_test_success", "test success probability (20 fixed starts) averaged over all episodes: "
                                     "the paper's cumulative success over the first episodes, divided by their number"},
-              {"final_test_success", "test success averaged over the last 10 episodes"}}},
+              {"final_test_success", "test success averaged over the last 10 episodes"},
+              {"conditions", "generalization tests: the final greedy policy from the same test starts in each "
+                             "test world (evaluation.conditions; 'training': the training world), mean over runs"}}},
             {"threads", threads},
             {"seconds", total_seconds},
             {"variants", variants}};
@@ -132,6 +162,14 @@ json seed_streams(std::uint64_t root) {
     json streams = json::object();
     for (const char* name : kStreams) streams[name] = derive_seed(root, name);
     return {{"root", root}, {"streams", streams}};
+}
+
+std::string conditions_csv(const std::vector<RunResult>& runs) {
+    std::string out = "variant,seed,condition,test_success,test_mean_steps\n";
+    for (const auto& r : runs)
+        for (const auto& c : r.conditions)
+            out += fmt::format("\"{}\",{},\"{}\",{},{}\n", r.variant, r.seed, c.name, c.test_success, c.test_mean_steps);
+    return out;
 }
 
 std::string episodes_csv(const RunResult& run, bool with_seconds) {
@@ -210,6 +248,24 @@ RunResult run_single(const ExperimentConfig& config, const Variant& variant, std
         rec.seconds = seconds_since(t0);
         result.episodes.push_back(rec);
         if (on_episode) on_episode(result, rec);
+    }
+
+    // Generalization tests: the final greedy policy in each test world, from
+    // the same starts. The training world's numbers are the last episode's
+    // evaluation (the same policy and starts), so they are copied, not re-run.
+    const json& conditions = c["evaluation"]["conditions"];
+    if (!conditions.empty()) {
+        const auto& last = result.episodes.back();
+        result.conditions.push_back({"training", last.test_success, last.test_mean_steps});
+        for (std::size_t k = 0; k < conditions.size(); ++k) {
+            const auto test_env = registry.create_environment(
+                env_plugin, conditions[k]["params"],
+                at + variant.origin.at("evaluation") + "/conditions/" + std::to_string(k) + "/params");
+            const auto eval = rl::evaluate_greedy(*test_env, learner.q(), test_starts, settings.max_steps,
+                                                  settings.success_reward);
+            result.conditions.push_back(
+                {conditions[k]["name"].get<std::string>(), eval.success_rate, eval.mean_steps});
+        }
     }
     result.seconds = seconds_since(t_run);
     return result;
@@ -310,6 +366,8 @@ ExperimentResult run_experiment(const ExperimentConfig& config, PluginRegistry& 
         for (const auto& r : out.runs)
             for (const auto& e : r.episodes) csv += fmt::format("\"{}\",{},{}\n", r.variant, r.seed, csv_row(e, true));
         write_file_atomically(options.out_dir / "episodes.csv", csv);
+        if (std::any_of(out.runs.begin(), out.runs.end(), [](const RunResult& r) { return !r.conditions.empty(); }))
+            write_file_atomically(options.out_dir / "conditions.csv", conditions_csv(out.runs));
         write_file_atomically(options.out_dir / "summary.json", out.summary.dump(2) + "\n");
     }
     return out;
@@ -330,6 +388,33 @@ std::string format_summary(const json& summary) {
                            v["seconds"].get<double>());
     }
     out += "  mean success: test success (fixed test starts) averaged over all episodes; final: last 10 episodes\n";
+
+    // Generalization tests: variant x condition, mean test success over the
+    // runs; conditions are numbered (names are long) with a legend.
+    std::vector<std::string> names;
+    for (const auto& v : summary["variants"])
+        for (const auto& c : v.value("conditions", json::array()))
+            if (std::find(names.begin(), names.end(), c["name"].get<std::string>()) == names.end())
+                names.push_back(c["name"].get<std::string>());
+    if (names.empty()) return out;
+    out += "test conditions: final greedy policy, test success (mean over runs)\n";
+    for (std::size_t k = 0; k < names.size(); ++k) out += fmt::format("  c{:<3} {}\n", k, names[k]);
+    std::size_t width = 28;
+    for (const auto& v : summary["variants"]) width = std::max(width, v["name"].get<std::string>().size());
+    out += fmt::format("  {:<{}}", "variant", width);
+    for (std::size_t k = 0; k < names.size(); ++k) out += fmt::format(" {:>6}", fmt::format("c{}", k));
+    out += "\n";
+    for (const auto& v : summary["variants"]) {
+        out += fmt::format("  {:<{}}", v["name"].get<std::string>(), width);
+        const json conditions = v.value("conditions", json::array());
+        for (const auto& name : names) {
+            std::string cell = "-";
+            for (const auto& c : conditions)
+                if (c["name"] == name) cell = fmt::format("{:.3f}", c["test_success"].get<double>());
+            out += fmt::format(" {:>6}", cell);
+        }
+        out += "\n";
+    }
     return out;
 }
 
