@@ -6,8 +6,8 @@
 #   reproduce.sh [--quick] [--build DIR] [--runs DIR] [--results DIR] [--threads N] [--only LIST]
 #
 #   --quick     small versions (configs/quick/): a few minutes on 2 cores
-#   --build     build folder with bin/ebnn, bin/ebnn-paper-generalize and the
-#               plugins (default: $EBNN_BUILD or <repo>/build)
+#   --build     build folder with bin/ebnn and the plugins (default:
+#               $EBNN_BUILD or <repo>/build)
 #   --runs      where run folders go (default: <repo>/runs/paper-{quick,full},
 #               git-ignored); trained domain theories are cached in
 #               <runs>/domain-theory-cache and reused by every later run
@@ -16,12 +16,13 @@
 #   --seeds     comma list of run seeds replacing every config's (e.g. 1,2,...,10
 #               for tighter averages than the paper's 3 runs)
 #   --only      comma list of steps: fig13,fig15,fig17,fig15-delta-max,xavier,
-#               generalize,tables (default: all)
+#               tables (default: all). xavier includes the generalization
+#               tests (evaluation.conditions of xavier-static.json)
 set -euo pipefail
 invocation="examples/paper/reproduce.sh $*"
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/../.." && pwd)
-mode=full build=${EBNN_BUILD:-$repo/build} runs="" results="" threads=2 seeds="" only="fig13,fig15,fig17,fig15-delta-max,xavier,generalize,tables"
+mode=full build=${EBNN_BUILD:-$repo/build} runs="" results="" threads=2 seeds="" only="fig13,fig15,fig17,fig15-delta-max,xavier,tables"
 while [[ $# -gt 0 ]]; do
     case $1 in
         --quick) mode=quick ;;
@@ -40,8 +41,7 @@ runs=${runs:-$repo/runs/paper-$mode}
 results=${results:-$here/results/$mode}
 configs=$here/configs; [[ $mode == quick ]] && configs=$here/configs/quick
 ebnn=$build/bin/ebnn
-gen=$build/bin/ebnn-paper-generalize
-[[ -x $ebnn ]] || { echo "reproduce.sh: $ebnn not found; build first (cmake --build $build --target ebnn ebnn-mlp ebnn-nearest ebnn-simworld ebnn-xavier ebnn-paper-generalize) or pass --build" >&2; exit 1; }
+[[ -x $ebnn ]] || { echo "reproduce.sh: $ebnn not found; build first (cmake --build $build --target ebnn ebnn-mlp ebnn-nearest ebnn-simworld ebnn-xavier) or pass --build" >&2; exit 1; }
 mkdir -p "$runs" "$results"
 want() { [[ ,$only, == *,$1,* ]]; }
 log=$runs/reproduce.log
@@ -57,15 +57,6 @@ want fig15-delta-max && run fig15-delta-max "$configs/fig15-delta-max.json"
 if want xavier; then
     run xavier-static "$configs/xavier-static.json"
     run xavier-random "$configs/xavier-random.json"
-fi
-if want generalize; then
-    if [[ -x $gen ]]; then
-        echo "== $(date -u +%H:%M:%S) ebnn-paper-generalize $configs/xavier-static.json $here/configs/xavier-generalization-tests.json" | tee -a "$log"
-        "$gen" "$configs/xavier-static.json" "$here/configs/xavier-generalization-tests.json" \
-            "$runs/xavier-generalize.csv" --threads "$threads" ${seeds:+--seeds "$seeds"} | tee -a "$log"
-    else
-        echo "reproduce.sh: $gen not built; skipping the generalization tests" | tee -a "$log" >&2
-    fi
 fi
 if want tables; then
     "$here/summarize.sh" "$runs" "$results"

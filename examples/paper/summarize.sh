@@ -5,8 +5,8 @@
 #   summarize.sh RUNS_DIR RESULTS_DIR
 #
 # RUNS_DIR holds the `ebnn run` folders fig13/ fig15/ fig17/ xavier-static/
-# xavier-random/ (each with episodes.csv and summary.json) and
-# xavier-generalize.csv (ebnn-paper-generalize). Missing inputs are skipped.
+# xavier-random/ (each with episodes.csv and summary.json; xavier-static/ also
+# with conditions.csv, the generalization tests). Missing inputs are skipped.
 set -euo pipefail
 runs=${1:?usage: summarize.sh RUNS_DIR RESULTS_DIR}
 out=${2:?usage: summarize.sh RUNS_DIR RESULTS_DIR}
@@ -170,7 +170,7 @@ xavier_table() {
 }
 
 # The tables split on commas: refuse quoted names that contain one.
-for f in "$runs"/*/episodes.csv "$runs"/xavier-generalize.csv; do
+for f in "$runs"/*/episodes.csv "$runs"/*/conditions.csv; do
     [[ -f $f ]] || continue
     if grep -Eq '(^|,)"[^"]*,[^"]*"(,|$)' "$f"; then
         echo "summarize.sh: $f: a variant or condition name contains a comma; rename it in the config" >&2
@@ -213,12 +213,12 @@ if [[ -n $xrows ]]; then
     { echo "experiment,variant,runs,reached_${xavier_level},mean_episodes_to_${xavier_level},max_episodes_to_${xavier_level},per_run,final_test_success"
       printf '%s' "$xrows"; } > "$out/xavier.csv"
 fi
-if [[ -f $runs/xavier-generalize.csv ]]; then
+if [[ -f $runs/xavier-static/conditions.csv ]]; then
     awk -F, 'NR == 1 { print "variant,condition,runs,mean_test_success,min_test_success"; next }
         { v = $1 "," $3; gsub(/"/, "", v); if (!(v in s)) { order[++n] = v; mn[v] = 1 }
           s[v] += $4; c[v]++; if ($4 < mn[v]) mn[v] = $4 }
         END { for (i = 1; i <= n; i++) printf "%s,%d,%.3f,%.3f\n", order[i], c[order[i]], s[order[i]] / c[order[i]], mn[order[i]] }' \
-        "$runs/xavier-generalize.csv" > "$out/xavier-generalization.csv"
+        "$runs/xavier-static/conditions.csv" > "$out/xavier-generalization.csv"
     # condition,<variant 1>,<variant 2>,...: mean test success, for the bar chart.
     awk -F, 'NR == 1 { next }
         { if (!($1 in vs)) { vs[$1] = 1; vo[++nv] = $1 } if (!($2 in cs)) { cs[$2] = 1; co[++nc] = $2 } m[$2, $1] = $4 }
