@@ -149,3 +149,34 @@ TEST_CASE("without conditions no conditions.csv is written and the summary has n
     CHECK_FALSE(result.summary["variants"][0].contains("conditions"));
     CHECK_THAT(experiment::format_summary(result.summary), !Catch::Contains("test conditions"));
 }
+
+TEST_CASE("conditions are evaluated in their own world (real simworld)") {
+    // A world identical to the training one gives the training numbers
+    // (re-evaluated in a fresh environment); a 1-step cap must show in the
+    // mean steps, so the test world is really used.
+    test::TempDir dir;
+    const json config = {
+        {"environment", {{"plugin", "simworld"}}},
+        {"q_function", {{"plugin", "nearest"}}},
+        {"arbitration", {{"policy", "induction"}}},
+        {"learner", {{"episodes", 6}, {"max_steps", 30}}},
+        {"evaluation",
+         {{"test_starts", 8},
+          {"conditions",
+           {{{"name", "same world"}, {"params", json::object()}},
+            {{"name", "one step"}, {"params", {{"max_steps", 1}}}}}}}},
+        {"seeds", {1, 2}}};
+    const auto file = test::write_json(dir / "exp.json", config);
+    PluginRegistry registry;
+    const auto c = experiment::load_experiment(file, registry);
+    experiment::RunOptions options;
+    options.out_dir = dir / "out";
+    const auto result = experiment::run_experiment(c, registry, options);
+    for (const auto& run : result.runs) {
+        REQUIRE(run.conditions.size() == 3);
+        CHECK(run.conditions[1].test_success == run.conditions[0].test_success);
+        CHECK(run.conditions[1].test_mean_steps == run.conditions[0].test_mean_steps);
+        CHECK(run.conditions[0].test_mean_steps > 1.0);
+        CHECK(run.conditions[2].test_mean_steps <= 1.0);
+    }
+}
