@@ -30,8 +30,11 @@ if [[ -f fig13-runs.csv ]]; then
         set output 'fig13.png'
         set title 'Fig. 13: EBNN (LOB*) vs induction, domain theory of 8192 examples/action $tag'
         set xlabel 'episode'; set ylabel 'test success (20 starts)'; set yrange [0:1]; set key bottom right
-        plot for [i=2:$((1 + (n - 1) / 2))] 'fig13-runs.csv' using 1:i with lines lw 1 lc 'black' title columnhead(i), \\
-             for [i=$((2 + (n - 1) / 2)):$n] 'fig13-runs.csv' using 1:i with lines lw 1 lc 'gray' title columnhead(i), \\
+        # One key entry per group of runs, so the key stays off the curves.
+        plot for [i=2:$((1 + (n - 1) / 2))] 'fig13-runs.csv' using 1:i with lines lw 1 lc 'black' \\
+                 title (i == 2 ? 'single runs, '.columnhead(2)[1:strstrt(columnhead(2), '#') - 1] : ''), \\
+             for [i=$((2 + (n - 1) / 2)):$n] 'fig13-runs.csv' using 1:i with lines lw 1 lc 'gray' \\
+                 title (i == $((2 + (n - 1) / 2)) ? 'single runs, '.columnhead(i)[1:strstrt(columnhead(i), '#') - 1] : ''), \\
              'fig13.csv' using 1:2 with lines dt 2 lw 3 lc 'black' title ('mean '.columnhead(2)), \\
              '' using 1:3 with lines dt 2 lw 3 lc 'gray' title ('mean '.columnhead(3))
 EOF
