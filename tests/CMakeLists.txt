@@ -20,4 +20,19 @@ function(ebnn_add_test)
     PROPERTIES ENVIRONMENT "EBNN_PLUGIN_PATH=;EBNN_SCHEMA_DIR=${PROJECT_SOURCE_DIR}/schemas")
 endfunction()
 
+# ebnn_test_uses_plugins(<test> <definition> <name>...): build <test> after
+# each named plugin that this build has, and tell it which they are as the
+# comma-separated compile definition <definition>.
+function(ebnn_test_uses_plugins test definition)
+  set(built "")
+  foreach(name IN LISTS ARGN)
+    if(TARGET ebnn-${name})
+      add_dependencies(${test} ebnn-${name})
+      list(APPEND built "${name}")
+    endif()
+  endforeach()
+  list(JOIN built "," built)
+  target_compile_definitions(${test} PRIVATE ${definition}="${built}")
+endfunction()
+
 ebnn_add_subdirectories()

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "config_refusal.hpp"
 #include "ebnn/error.hpp"
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
@@ -218,15 +219,7 @@ TEST_CASE("simworld: deterministic under a seed") {
 }
 
 TEST_CASE("simworld: bad parameters are refused with ConfigError naming the JSON path") {
-    auto refused = [](const json& p, const std::string& path) {
-        INFO(p.dump());
-        try {
-            make(p);
-            FAIL("accepted");
-        } catch (const ebnn::ConfigError& e) {
-            CHECK_THAT(e.what(), Contains(path));
-        }
-    };
+    auto refused = [](const json& p, const std::string& path) { ebnn::test::check_refused(make, p, path); };
     refused({{"step_length", -1.0}}, "/step_length");
     refused({{"max_steps", 0}}, "/max_steps");
     refused({{"turn_angles_deg", json::array()}}, "/turn_angles_deg");

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "config_refusal.hpp"
 #include "ebnn/error.hpp"
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
@@ -229,15 +230,7 @@ TEST_CASE("xavier: a randomized marker moves between episodes and stays in its r
 }
 
 TEST_CASE("xavier: bad parameters are refused with ConfigError naming the JSON path") {
-    auto refused = [](const json& p, const std::string& path) {
-        INFO(p.dump());
-        try {
-            make(p);
-            FAIL("accepted");
-        } catch (const ebnn::ConfigError& e) {
-            CHECK_THAT(e.what(), Contains(path));
-        }
-    };
+    auto refused = [](const json& p, const std::string& path) { ebnn::test::check_refused(make, p, path); };
     refused({{"actions", {{"speed_m_s", {0.1, 0.2}}}}}, "/actions");
     refused({{"marker", {{"position", {9.0, 3.0}}}}}, "/marker/position");
     refused({{"obstacles", {{"boxes", {{{"min", {3.0, 3.0}}, {"max", {2.0, 4.0}}}}}}}}, "/obstacles/boxes/0");

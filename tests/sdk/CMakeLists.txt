@@ -12,15 +12,7 @@ target_compile_definitions(ebnn-sdk-loose PRIVATE SDK_TEST_PLUGIN_NAME="sdk-loos
 ebnn_add_test(NAME test_sdk SOURCES conformance_test.cpp)
 add_dependencies(test_sdk ebnn-sdk-faulty ebnn-sdk-loose)
 # The shipped approximators are checked too; build them first when present.
-set(_sdk_shipped "")
-foreach(_plugin IN ITEMS mlp nearest)
-  if(TARGET ebnn-${_plugin})
-    add_dependencies(test_sdk ebnn-${_plugin})
-    list(APPEND _sdk_shipped "${_plugin}")
-  endif()
-endforeach()
-list(JOIN _sdk_shipped "," _sdk_shipped)
-target_compile_definitions(test_sdk PRIVATE EBNN_SDK_SHIPPED_APPROXIMATORS="${_sdk_shipped}")
+ebnn_test_uses_plugins(test_sdk EBNN_SDK_SHIPPED_APPROXIMATORS mlp nearest)
 
 # Installs this build into a temporary prefix, builds examples/rbf-plugin
 # against it and runs the installed `ebnn check-plugin` (and `ebnn run`).

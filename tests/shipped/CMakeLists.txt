@@ -1,14 +1,6 @@
 # Checks that hold for every plugin the project ships, whatever it is.
-set(EBNN_SHIPPED_PLUGINS mlp nearest simworld xavier)
 ebnn_add_test(NAME test_shipped SOURCES shipped_plugins_test.cpp)
-foreach(name IN LISTS EBNN_SHIPPED_PLUGINS)
-  if(TARGET ebnn-${name})
-    add_dependencies(test_shipped ebnn-${name})
-    list(APPEND built "${name}")
-  endif()
-endforeach()
-list(JOIN built "," built_csv)
-target_compile_definitions(test_shipped PRIVATE EBNN_SHIPPED_PLUGINS="${built_csv}")
+ebnn_test_uses_plugins(test_shipped EBNN_SHIPPED_PLUGINS mlp nearest simworld xavier)
 
 # The command line as a user meets it.
 add_test(NAME "cli: --version" COMMAND ebnn --version)
