@@ -1,0 +1,56 @@
+// A plugin's exception is reported, never a crash: errors thrown by a
+// plugin's factory or by its objects reach the host's error line intact.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include "hostile.hpp"
+
+using namespace ebnn::hostile;
+using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
+
+namespace {
+
+nlohmann::json quick_config() {
+    auto config = nlohmann::json::parse(read_file(source_dir() / "examples/configs/quick.json"));
+    config["seeds"] = {1};
+    config["threads"] = 1;
+    config["learner"]["episodes"] = 1;
+    config["domain_theory"]["examples_per_action"] = 20;
+    config["domain_theory"]["test_examples_per_action"] = 20;
+    config["domain_theory"]["params"]["epochs"] = 2;
+    return config;
+}
+
+Outcome run_config(const ScratchDir& dir, const nlohmann::json& config, std::vector<std::string> extra = {}) {
+    write_file(dir / "exp.json", config.dump(2));
+    std::vector<std::string> args{"run", "exp.json", "--quiet", "--out", (dir / "out").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run(ebnn_program(), args, dir.path);
+}
+
+}  // namespace
+
+TEST_CASE("an ebnn::ConfigError from an approximator plugin's factory is reported, not a crash") {
+    ScratchDir dir("factory-error");
+    auto config = quick_config();
+    config["q_function"]["params"]["input_scale"] = {1, 2};  // the world has 4 observations
+    const auto outcome = run_config(dir, config);
+    INFO(outcome.err);
+    CHECK(outcome.exit_code == 2);
+    CHECK_THAT(outcome.err, StartsWith("ebnn: error: "));
+    CHECK_THAT(outcome.err, Contains("input_scale"));
+    CHECK_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+TEST_CASE("an ebnn::ConfigError from an environment plugin's factory is reported, not a crash") {
+    ScratchDir dir("env-factory-error");
+    auto config = quick_config();
+    config["environment"]["params"]["start_region"] = {{"x", {4, 1}}};  // min > max
+    const auto outcome = run_config(dir, config);
+    INFO(outcome.err);
+    CHECK(outcome.exit_code == 2);
+    CHECK_THAT(outcome.err, StartsWith("ebnn: error: "));
+    CHECK_THAT(outcome.err, Contains("start_region"));
+}
