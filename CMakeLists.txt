@@ -26,6 +26,7 @@ set(EBNN_PLUGIN_OUTPUT_DIR "${CMAKE_BINARY_DIR}/plugins")
 set(EBNN_INSTALL_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/ebnn/plugins")
 set(EBNN_INSTALL_SCHEMA_DIR "${CMAKE_INSTALL_DATADIR}/ebnn/schemas")
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(Sanitizers)  # EBNN_SANITIZE, EBNN_BUILD_FUZZERS
 include(EbnnPlugin)
 include(Subdirectories)
 
