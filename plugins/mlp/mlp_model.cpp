@@ -263,8 +263,10 @@ namespace {
     throw ModelFileError("mlp model payload: " + what);
 }
 
+// Each matrix is read with its expected size as the bound, so a corrupt size
+// is refused before it is allocated.
 Vector read_vector(std::istream& in, Index size, const char* what, bool positive) {
-    const Matrix m = binary::read_matrix(in);
+    const Matrix m = binary::read_matrix(in, size);
     if (m.rows() != size || m.cols() != 1)
         refuse(std::string(what) + " has shape " + std::to_string(m.rows()) + " x " +
                std::to_string(m.cols()) + ", expected " + std::to_string(size) + " x 1");
@@ -312,8 +314,8 @@ void MlpApproximator::load(std::istream& in) {
         refuse("output scaling with a non-linear output layer");
     Network net = net_;
     for (int l = 0; l < net.num_layers(); ++l) {
-        const Matrix W = binary::read_matrix(in);
-        const Matrix b = binary::read_matrix(in);
+        const Matrix W = binary::read_matrix(in, net.weight(l).size());
+        const Matrix b = binary::read_matrix(in, net.bias(l).size());
         if (W.rows() != net.weight(l).rows() || W.cols() != net.weight(l).cols() ||
             b.rows() != net.bias(l).size() || b.cols() != 1)
             refuse("weights of layer " + std::to_string(l + 1) + " have the wrong shape");
