@@ -1,5 +1,6 @@
 // The memory of NearestModel: fit() replaces it, save()/load() copy it
-// exactly. load() reads and checks everything before touching *this.
+// exactly. load() reads and checks everything before touching *this, and
+// allocates no more than the payload holds.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -15,6 +16,17 @@ namespace {
 
 constexpr std::uint32_t kMagic = 0x5453524Eu;  // "NRST" little-endian
 constexpr std::uint32_t kVersion = 1;
+
+/// How many doubles the rest of `in` can hold: a bound for the next matrix,
+/// so that a corrupt size is refused before anything is allocated for it.
+Index doubles_left(std::istream& in) {
+    const auto here = in.tellg();
+    if (here < 0) return Index{1} << 26;  // not seekable: binary::read_matrix's own bound
+    in.seekg(0, std::ios::end);
+    const auto end = in.tellg();
+    in.seekg(here);
+    return end <= here ? 0 : static_cast<Index>((end - here) / static_cast<std::streamoff>(sizeof(double)));
+}
 
 }  // namespace
 
@@ -81,7 +93,9 @@ void NearestModel::load(std::istream& in) {
     if (d != d_ || m != m_)
         fail("saved for " + std::to_string(d) + " -> " + std::to_string(m) + ", this model is " +
              std::to_string(d_) + " -> " + std::to_string(m_));
-    Matrix X = binary::read_matrix(in), Y = binary::read_matrix(in), S = binary::read_matrix(in);
+    Matrix X = binary::read_matrix(in, doubles_left(in));
+    Matrix Y = binary::read_matrix(in, doubles_left(in));
+    Matrix S = binary::read_matrix(in, doubles_left(in));
     binary::expect_end(in);
     const Index n = X.cols();
     if (X.rows() != d_ || Y.rows() != m_ || Y.cols() != n)

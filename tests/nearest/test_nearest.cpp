@@ -281,6 +281,13 @@ TEST_CASE("nearest: a corrupt payload is refused and leaves the model unchanged"
     const std::int64_t rows = 1 << 30;
     std::memcpy(bad.data() + 4 + 4 + 8 + 8, &rows, sizeof rows);  // absurd matrix size
     refused(bad, "implausible matrix size");
+    bad = good;
+    const std::int64_t columns = std::int64_t{1} << 22;  // within read_matrix's default bound, beyond the payload
+    std::memcpy(bad.data() + 4 + 4 + 8 + 8 + 8, &columns, sizeof columns);
+    {
+        std::istringstream in(bad);
+        CHECK_THROWS_WITH(victim->load(in), Contains("implausible"));  // refused before it is allocated
+    }
     auto other = make(2, 1);  // saved for 3 inputs
     std::istringstream in(good);
     CHECK_THROWS_WITH(other->load(in), Contains("3 -> 1"));

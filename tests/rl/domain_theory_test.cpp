@@ -1,10 +1,18 @@
 // Domain theories: sampled transitions, training, saving, loading, caching.
 #include <catch2/catch.hpp>
 
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "ebnn/error.hpp"
 #include "ebnn/experiment/domain_theory_store.hpp"
+#include "ebnn/files.hpp"
+#include "ebnn/model_file.hpp"
 #include "ebnn/registry.hpp"
 #include "ebnn/rl/domain_theory_training.hpp"
+#include "ebnn/version.hpp"
 #include "rl_test_support.hpp"
 
 using namespace ebnn;
@@ -23,6 +31,15 @@ experiment::DomainTheorySettings toy_settings() {
     s.payoff_scale = 100.0;
     s.seed = 7;
     return s;
+}
+
+const experiment::DomainTheoryExpectation toy_fits{"toy-env", nlohmann::json::object(), 1, 2};
+
+/// The manifest of `dir` edited by `edit`.
+void edit_manifest(const std::filesystem::path& dir, const std::function<void(nlohmann::json&)>& edit) {
+    auto manifest = nlohmann::json::parse(read_file(dir / "manifest.json"));
+    edit(manifest);
+    test::write_json(dir / "manifest.json", manifest);
 }
 
 }  // namespace
@@ -58,7 +75,9 @@ TEST_CASE("a trained domain theory is saved, reloads to the same predictions, an
     CHECK(trained.test_rms >= 0.0);
     CHECK(trained.manifest["observation_dim"] == 1);
     CHECK(trained.manifest["examples_per_action"] == 30);
-    CHECK(trained.manifest["key"] == s.key());
+    const auto versions = s.code_versions(registry);
+    CHECK(trained.manifest["key"] == s.key(versions));
+    CHECK(trained.manifest["versions"] == versions);
 
     const experiment::DomainTheoryExpectation fits{"toy-env", nlohmann::json::object(), 1, 2};
     const auto loaded = experiment::load_domain_theory(dir / "dt", registry, fits, "test");
@@ -79,6 +98,139 @@ TEST_CASE("a trained domain theory is saved, reloads to the same predictions, an
     CHECK(from_disk.models->model(1).predict(x) == first.models->model(1).predict(x));
     auto other_seed = s;
     other_seed.seed = 8;
-    CHECK(other_seed.key() != s.key());
+    CHECK(other_seed.key(versions) != s.key(versions));
     CHECK(fresh.get(other_seed).trained_now);
+}
+
+TEST_CASE("the cache key and the manifest carry the versions of ebnn and of the plugins") {
+    test::TempDir dir;
+    PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
+    const auto s = toy_settings();
+    const auto versions = s.code_versions(registry);
+    CHECK(versions["ebnn"] == kVersion);
+    CHECK(versions["plugin_api"] == kPluginApiVersion);
+    CHECK(versions["plugins"]["toy-env"] == registry.info("toy-env").version);
+    CHECK(versions["plugins"]["toy-linear"] == registry.info("toy-linear").version);
+    // Any other build of ebnn or of a plugin trains its own domain theory.
+    for (const char* pointer : {"/ebnn", "/plugins/toy-linear", "/plugins/toy-env"}) {
+        auto changed = versions;
+        changed[nlohmann::json::json_pointer(pointer)] = "0.0.0-other";
+        CHECK(s.key(changed) != s.key(versions));
+    }
+    experiment::DomainTheoryCache cache(dir / "cache", registry);
+    const auto dt = cache.get(s);
+    CHECK(dt.dir.filename() == s.key(versions));
+    CHECK(dt.manifest["versions"] == versions);
+}
+
+TEST_CASE("temporary files of a killed cache write are deleted by the next writer, never read") {
+    test::TempDir dir;
+    PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
+    const auto s = toy_settings();
+    const auto folder = dir / "cache" / s.key(s.code_versions(registry));
+    // What a writer killed half-way leaves: one model file, temporaries, no manifest.
+    std::filesystem::create_directories(folder);
+    write_file_atomically(folder / "action-0.ebnnmodel", "stale, never read");
+    const std::vector<std::string> leftovers{".action-1.ebnnmodel.tmp123456789", ".manifest.json.tmp42"};
+    for (const auto& name : leftovers) write_file_atomically(folder / name, "half written");
+    write_file_atomically(folder / ".notes.tmpx", "not ours: kept");
+
+    experiment::DomainTheoryCache cache(dir / "cache", registry);
+    const auto dt = cache.get(s);
+    CHECK(dt.trained_now);
+    for (const auto& name : leftovers) CHECK_FALSE(std::filesystem::exists(folder / name));
+    CHECK(std::filesystem::exists(folder / ".notes.tmpx"));
+    CHECK(std::filesystem::exists(folder / "manifest.json"));
+    CHECK(std::filesystem::exists(folder / ".ebnn-write.lock"));
+    CHECK(load_model_file(folder / "action-0.ebnnmodel", registry).model->input_dim() == 1);
+
+    // The same for a folder written by train_domain_theory (train-domain-theory --out).
+    write_file_atomically(dir / "out" / ".action-0.ebnnmodel.tmp7", "half written");
+    experiment::train_domain_theory(s, registry, dir / "out");
+    CHECK_FALSE(std::filesystem::exists(dir / "out" / ".action-0.ebnnmodel.tmp7"));
+}
+
+TEST_CASE("a manifest field of the wrong type is a ModelFileError naming the manifest and the key") {
+    test::TempDir dir;
+    PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
+    const auto good = dir / "good";
+    experiment::train_domain_theory(toy_settings(), registry, good);
+    const std::string saved = read_file(good / "manifest.json");
+    const std::vector<std::pair<std::string, nlohmann::json>> cases = {
+        {"/observation_dim", "1"},        {"/observation_dim", 1000000000000LL},
+        {"/action_count", 2.5},           {"/action_count", "2"},
+        {"/payoff_scale", "100"},         {"/payoff_scale", -1},
+        {"/test_rms", "low"},             {"/key", 5},
+        {"/versions", "1.0"},             {"/environment", "toy-env"},
+        {"/environment/plugin", 3},       {"/approximator", nullptr},
+        {"/approximator/plugin", 1},      {"/approximator/params", "none"},
+        {"/models", "action-0.ebnnmodel"}, {"/models/1", 2},
+        {"/models", {"action-0.ebnnmodel"}}};
+    for (const auto& [pointer, value] : cases) {
+        INFO(pointer << " = " << value.dump());
+        write_file_atomically(good / "manifest.json", saved);
+        edit_manifest(good, [&](auto& m) { m[nlohmann::json::json_pointer(pointer)] = value; });
+        const auto load = [&] { experiment::load_domain_theory(good, registry, toy_fits, "exp.json: /dt/path"); };
+        CHECK_THROWS_AS(load(), ModelFileError);
+        CHECK_THROWS_WITH(load(), Catch::Contains("exp.json: /dt/path") && Catch::Contains("manifest.json") &&
+                                      Catch::Contains(pointer.substr(0, pointer.find('/', 1))) &&
+                                      !Catch::Contains("json.exception"));
+    }
+    write_file_atomically(good / "manifest.json", saved);
+    edit_manifest(good, [](auto& m) { m.erase("payoff_scale"); });
+    CHECK_THROWS_WITH(experiment::load_domain_theory(good, registry, toy_fits, "t"),
+                      Catch::Contains("/payoff_scale: missing"));
+    write_file_atomically(good / "manifest.json", saved);
+    edit_manifest(good, [](auto& m) { m["format"] = "1"; });
+    CHECK_THROWS_AS(experiment::load_domain_theory(good, registry, toy_fits, "t"), ModelFileError);
+}
+
+TEST_CASE("a manifest names plugins by bare names and model files inside its folder only") {
+    test::TempDir dir;
+    PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
+    const auto good = dir / "good";
+    experiment::train_domain_theory(toy_settings(), registry, good);
+    const std::string saved = read_file(good / "manifest.json");
+    // A valid model file outside the folder: it must not be used.
+    std::filesystem::copy_file(good / "action-0.ebnnmodel", dir / "outside.ebnnmodel");
+    const std::string library = (std::filesystem::path(EBNN_TEST_PLUGIN_DIR) / "ebnn-toy-linear.so").string();
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"/models/0", "../outside.ebnnmodel"},
+        {"/models/0", (dir / "outside.ebnnmodel").string()},
+        {"/models/0", "sub/action-0.ebnnmodel"},
+        {"/models/0", ".."},
+        {"/models/0", ""},
+        {"/approximator/plugin", library},
+        {"/approximator/plugin", "ebnn-toy-linear.so"}};
+    for (const auto& [pointer, value] : cases) {
+        INFO(pointer << " = " << value);
+        write_file_atomically(good / "manifest.json", saved);
+        edit_manifest(good, [&](auto& m) { m[nlohmann::json::json_pointer(pointer)] = value; });
+        const auto read = [&] { experiment::read_domain_theory_manifest(good, toy_fits, "exp.json: /dt/path"); };
+        CHECK_THROWS_AS(read(), ModelFileError);
+        CHECK_THROWS_WITH(read(), Catch::Contains("manifest.json: " + pointer));
+    }
+    // A plain name that is a symbolic link out of the folder.
+    write_file_atomically(good / "manifest.json", saved);
+    std::filesystem::create_symlink(dir / "outside.ebnnmodel", good / "link.ebnnmodel");
+    edit_manifest(good, [](auto& m) { m["models"][0] = "link.ebnnmodel"; });
+    CHECK_THROWS_WITH(experiment::load_domain_theory(good, registry, toy_fits, "t"),
+                      Catch::Contains("link.ebnnmodel") && Catch::Contains("outside the domain theory's folder"));
+}
+
+TEST_CASE("model files are checked against the manifest's dimensions before they are built") {
+    test::TempDir dir;
+    PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
+    const auto good = dir / "good";
+    experiment::train_domain_theory(toy_settings(), registry, good);
+    auto contents = read_model_file_contents(good / "action-1.ebnnmodel");
+    contents.header["input_dim"] = 1000000000000LL;
+    write_file_atomically(good / "action-1.ebnnmodel", model_file_bytes(contents.header, contents.payload));
+    CHECK_THROWS_AS(experiment::load_domain_theory(good, registry, toy_fits, "t"), ModelFileError);
+    CHECK_THROWS_WITH(experiment::load_domain_theory(good, registry, toy_fits, "t"),
+                      Catch::Contains("action-1.ebnnmodel") && Catch::Contains("\"input_dim\""));
+    contents.header["input_dim"] = 3;
+    write_file_atomically(good / "action-1.ebnnmodel", model_file_bytes(contents.header, contents.payload));
+    CHECK_THROWS_WITH(experiment::load_domain_theory(good, registry, toy_fits, "t"),
+                      Catch::Contains("action-1.ebnnmodel") && Catch::Contains("\"input_dim\" is 3, expected 1"));
 }

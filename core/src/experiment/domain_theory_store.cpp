@@ -1,5 +1,15 @@
 #include "ebnn/experiment/domain_theory_store.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstring>
+
 #include <fmt/format.h>
 
 #include "ebnn/error.hpp"
@@ -9,6 +19,7 @@
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
 #include "ebnn/rl/domain_theory_training.hpp"
+#include "ebnn/version.hpp"
 
 namespace ebnn::experiment {
 
@@ -32,6 +43,63 @@ ApproximatorSpec action_model_spec(const DomainTheorySettings& s, Index obs_dim,
     spec.params = s.params;
     spec.seed = derive_seed(s.seed, fmt::format("action_model/{}", action));
     return spec;
+}
+
+constexpr const char* kLockName = ".ebnn-write.lock";
+
+/// An exclusive lock on a domain-theory folder for as long as it lives (see
+/// the header). flock, not a lock file's existence: the kernel releases it
+/// when its holder dies, so a killed writer never blocks the next one.
+class FolderLock {
+public:
+    explicit FolderLock(const fs::path& dir) {
+        const auto fail = [&](const std::string& what) {
+            throw Error("cannot write the domain theory " + dir.string() + ": " + what);
+        };
+        std::error_code ec;
+        fs::create_directories(dir, ec);
+        if (ec) fail(ec.message());
+        const fs::path file = dir / kLockName;
+        fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        if (fd_ < 0) fail(file.string() + ": " + std::strerror(errno));
+        while (::flock(fd_, LOCK_EX) != 0) {
+            if (errno == EINTR) continue;
+            const std::string reason = std::strerror(errno);
+            ::close(fd_);
+            fail(file.string() + ": cannot lock: " + reason);
+        }
+    }
+    ~FolderLock() { ::close(fd_); }
+    FolderLock(const FolderLock&) = delete;
+    FolderLock& operator=(const FolderLock&) = delete;
+
+private:
+    int fd_ = -1;
+};
+
+/// A temporary file of write_file_atomically: ".<name>.tmp<digits>".
+bool is_temporary_file_name(const std::string& name) {
+    const auto at = name.rfind(".tmp");
+    if (name.size() < 2 || name[0] != '.' || at == std::string::npos || at == 0 || at + 4 == name.size())
+        return false;
+    return name.find_first_not_of("0123456789", at + 4) == std::string::npos;
+}
+
+/// Deletes the temporary files of killed writes in `dir`; call with the
+/// folder's lock held, so that none of them belongs to a live writer.
+void remove_leftovers(const fs::path& dir) {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+        std::error_code ignored;  // a leftover that cannot be removed stays harmless: it is never read
+        if (entry.is_regular_file(ignored) && is_temporary_file_name(entry.path().filename().string()))
+            fs::remove(entry.path(), ignored);
+    }
+}
+
+/// A manifest's name for a model file: one plain name inside the folder.
+bool is_plain_file_name(const std::string& name) {
+    return !name.empty() && name != "." && name != ".." && name.find('/') == std::string::npos &&
+           name.find('\0') == std::string::npos;
 }
 
 }  // namespace
@@ -61,11 +129,28 @@ json DomainTheorySettings::to_json() const {
             {"seed", seed}};
 }
 
-std::string DomainTheorySettings::key() const {
-    return fmt::format("{}-{}-n{}-{:016x}", env_plugin, plugin, examples_per_action, fnv1a(to_json().dump()));
+json DomainTheorySettings::code_versions(PluginRegistry& registry) const {
+    json plugins = json::object();
+    for (const auto& name : {env_plugin, plugin}) {
+        const auto& info = registry.info(name);
+        plugins[info.name] = info.version;
+    }
+    return {{"ebnn", kVersion}, {"plugin_api", kPluginApiVersion}, {"plugins", plugins}};
 }
 
-DomainTheory train_domain_theory(const DomainTheorySettings& s, PluginRegistry& registry, const fs::path& dir) {
+std::string DomainTheorySettings::key(const json& code_versions) const {
+    const json identity = {{"settings", to_json()}, {"versions", code_versions}};
+    // Only [A-Za-z0-9_-] in the folder name, whatever the plugins are called.
+    std::string name = fmt::format("{}-{}-n{}", env_plugin, plugin, examples_per_action);
+    for (char& c : name)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+    return fmt::format("{}-{:016x}", name, fnv1a(identity.dump()));
+}
+
+namespace {
+
+DomainTheory train_into(const DomainTheorySettings& s, const json& versions, PluginRegistry& registry,
+                        const fs::path& dir) {
     const auto env = registry.create_environment(s.env_plugin, s.env_params, "domain theory");
     const Index n = env->observation_dim();
     const int A = env->action_count();
@@ -85,19 +170,27 @@ DomainTheory train_domain_theory(const DomainTheorySettings& s, PluginRegistry& 
     dt.dir = dir;
     dt.trained_now = true;
 
-    fs::create_directories(dir);
+    // From here on the folder is incomplete: no manifest until the end.
+    std::error_code ec;
+    fs::remove(dir / "manifest.json", ec);
+    if (ec) throw Error("cannot rewrite the domain theory " + dir.string() + ": manifest.json: " + ec.message());
+    remove_leftovers(dir);
+    // Files name the plugin by its registered name, never by a path the
+    // config may have used: readers look it up on the search path.
+    const std::string plugin_name = registry.info(s.plugin).name;
     json files = json::array();
     for (int a = 0; a < A; ++a) {
-        save_model_file(dir / model_file_name(a), s.plugin, action_model_spec(s, n, a),
+        save_model_file(dir / model_file_name(a), plugin_name, action_model_spec(s, n, a),
                         *models[static_cast<std::size_t>(a)]);
         files.push_back(model_file_name(a));
     }
     dt.manifest = {{"format", kDomainTheoryFormat},
-                   {"key", s.key()},
+                   {"key", s.key(versions)},
+                   {"versions", versions},
                    {"environment", {{"plugin", s.env_plugin}, {"params", s.env_params}}},
                    {"observation_dim", n},
                    {"action_count", A},
-                   {"approximator", {{"plugin", s.plugin}, {"params", s.params}}},
+                   {"approximator", {{"plugin", plugin_name}, {"params", s.params}}},
                    {"examples_per_action", s.examples_per_action},
                    {"test_examples_per_action", s.test_examples_per_action},
                    {"walk_length", s.walk_length},
@@ -112,22 +205,90 @@ DomainTheory train_domain_theory(const DomainTheorySettings& s, PluginRegistry& 
     return dt;
 }
 
+}  // namespace
+
+DomainTheory train_domain_theory(const DomainTheorySettings& s, PluginRegistry& registry, const fs::path& dir) {
+    const json versions = s.code_versions(registry);
+    const FolderLock lock(dir);
+    return train_into(s, versions, registry, dir);
+}
+
+namespace {
+
+/// Every field of a manifest that is read anywhere, type- and range-checked,
+/// so that a malformed manifest is a ModelFileError naming the file and the
+/// key, never a json exception.
+void check_manifest_fields(const json& m, const std::string& where) {
+    const auto bad = [&](const std::string& pointer, const std::string& expected) {
+        const json::json_pointer at(pointer);
+        return ModelFileError(fmt::format("{}: {}: must be {}, got {}", where, pointer, expected,
+                                          m.contains(at) ? m[at].dump() : "nothing"));
+    };
+    const auto require = [&](const std::string& pointer, bool (json::*is)() const noexcept, const char* expected,
+                             bool optional = false) {
+        const json::json_pointer at(pointer);
+        if (optional && !m.contains(at)) return;
+        if (!m.contains(at)) throw ModelFileError(where + ": " + pointer + ": missing");
+        if (!(m[at].*is)()) throw bad(pointer, expected);
+    };
+    const auto count = [&](const char* key, long long max) {
+        const std::string pointer = std::string("/") + key;
+        require(pointer, &json::is_number_integer, "an integer");
+        if (const auto v = m[key].get<long long>(); v < 1 || v > max)
+            throw bad(pointer, fmt::format("an integer from 1 to {}", max));
+    };
+    require("/environment", &json::is_object, "an object");
+    require("/environment/plugin", &json::is_string, "a string");
+    count("observation_dim", kMaxModelDim);
+    count("action_count", INT_MAX);
+    require("/approximator", &json::is_object, "an object");
+    require("/approximator/plugin", &json::is_string, "a string");
+    if (!is_bare_plugin_name(m["approximator"]["plugin"].get<std::string>()))
+        throw bad("/approximator/plugin", "a plugin name ([a-z0-9][a-z0-9_-]*, found on the plugin search path)");
+    require("/approximator/params", &json::is_object, "an object", true);
+    require("/payoff_scale", &json::is_number, "a number");
+    if (const double scale = m["payoff_scale"].get<double>(); !(std::isfinite(scale) && scale > 0))
+        throw bad("/payoff_scale", "a positive number");
+    require("/test_rms", &json::is_number, "a number", true);
+    require("/key", &json::is_string, "a string", true);
+    require("/versions", &json::is_object, "an object", true);
+    require("/models", &json::is_array, "an array");
+    if (m["models"].size() != m["action_count"].get<std::size_t>())
+        throw bad("/models", fmt::format("a list of one model file per action ({})", m["action_count"].get<int>()));
+    for (std::size_t a = 0; a < m["models"].size(); ++a) {
+        const auto pointer = fmt::format("/models/{}", a);
+        require(pointer, &json::is_string, "a file name");
+        if (!is_plain_file_name(m["models"][a].get<std::string>()))
+            throw bad(pointer, "the name of a file in the folder (no \"/\", no \"..\")");
+    }
+}
+
+/// `dir`/`name`, refused if it resolves (through a symbolic link) outside `dir`.
+fs::path model_path(const fs::path& dir, const std::string& name, const std::string& context) {
+    const fs::path file = dir / name;
+    std::error_code ec;
+    const fs::path real_dir = fs::canonical(dir, ec);
+    if (const fs::path real = fs::canonical(file, ec); !ec && real.parent_path() != real_dir)
+        throw ModelFileError(fmt::format("{}: {} resolves to {}, outside the domain theory's folder", context,
+                                         file.string(), real.string()));
+    return file;
+}
+
+}  // namespace
+
 json read_domain_theory_manifest(const fs::path& dir, const DomainTheoryExpectation& expected,
                                  const std::string& context) {
     const fs::path file = dir / "manifest.json";
     if (!fs::exists(file))
         throw ConfigError(context + ": no saved domain theory in " + dir.string() + " (manifest.json is missing)");
     const json m = load_json_file(file);
-    const auto bad = [&](const std::string& what) {
-        return ConfigError(context + ": " + file.string() + ": " + what);
-    };
-    if (!m.is_object() || m.value("format", 0) != kDomainTheoryFormat)
-        throw bad(fmt::format("not a domain-theory manifest of format {}", kDomainTheoryFormat));
-    for (const char* key : {"environment", "observation_dim", "action_count", "approximator", "payoff_scale", "models"})
-        if (!m.contains(key)) throw bad(std::string("missing key \"") + key + "\"");
+    const std::string where = context + ": " + file.string();
+    if (!m.is_object() || !m.contains("format") || m["format"] != kDomainTheoryFormat)
+        throw ModelFileError(fmt::format("{}: not a domain-theory manifest of format {}", where, kDomainTheoryFormat));
+    check_manifest_fields(m, where);
     const auto obs = m["observation_dim"].get<long long>();
     const auto actions = m["action_count"].get<int>();
-    const auto env_plugin = m["environment"].value("plugin", std::string());
+    const auto env_plugin = m["environment"]["plugin"].get<std::string>();
     if (expected.observation_dim > 0 && (obs != expected.observation_dim || actions != expected.action_count))
         throw DimensionError(fmt::format(
             "{}: the domain theory in {} has {} action models over observations of size {} (environment '{}'); "
@@ -135,37 +296,53 @@ json read_domain_theory_manifest(const fs::path& dir, const DomainTheoryExpectat
             context, dir.string(), actions, obs, env_plugin, expected.env_plugin, expected.action_count,
             expected.observation_dim));
     if (env_plugin != expected.env_plugin)
-        throw bad(fmt::format("the domain theory was trained for environment '{}', the experiment uses '{}'",
-                              env_plugin, expected.env_plugin));
+        throw ConfigError(fmt::format("{}: the domain theory was trained for environment '{}', the experiment uses '{}'",
+                                      where, env_plugin, expected.env_plugin));
     if (const json saved = m["environment"].value("params", json());
         !expected.env_params.is_null() && saved != expected.env_params) {
         std::string differences;
         for (const auto& op : json::diff(saved, expected.env_params)) {
-            const json::json_pointer where(op["path"].get<std::string>());
-            differences += fmt::format("\n    {}: trained with {}, the experiment has {}", where.to_string(),
-                                       saved.contains(where) ? saved[where].dump() : "(absent)",
-                                       expected.env_params.contains(where) ? expected.env_params[where].dump()
-                                                                           : "(absent)");
+            const json::json_pointer at(op["path"].get<std::string>());
+            differences += fmt::format("\n    {}: trained with {}, the experiment has {}", at.to_string(),
+                                       saved.contains(at) ? saved[at].dump() : "(absent)",
+                                       expected.env_params.contains(at) ? expected.env_params[at].dump()
+                                                                        : "(absent)");
         }
-        throw bad("the domain theory was trained for other environment parameters:" + differences);
+        throw ConfigError(where + ": the domain theory was trained for other environment parameters:" + differences);
     }
-    if (!m["models"].is_array() || static_cast<int>(m["models"].size()) != actions)
-        throw bad("\"models\" must list one model file per action");
+    // The model files' containers and headers too (not their payloads), so
+    // that a config naming this folder is refused at once, before a run
+    // writes anything.
+    const auto n = static_cast<Index>(obs);
+    const auto plugin = m["approximator"]["plugin"].get<std::string>();
+    for (const auto& name : m["models"]) {
+        const fs::path model = model_path(dir, name.get<std::string>(), context);
+        if (const auto header = check_model_file(model, {n, n + 1, ""}); header.plugin_name != plugin)
+            throw ModelFileError(fmt::format("{}: {}: header: \"plugin\" is '{}', the manifest says '{}'", context,
+                                             model.string(), header.plugin_name, plugin));
+    }
     return m;
 }
 
-DomainTheory load_domain_theory(const fs::path& dir, PluginRegistry& registry,
-                                const DomainTheoryExpectation& expected, const std::string& context) {
+namespace {
+
+/// load_domain_theory, building the models with `plugin` (the cache: the
+/// config's own reference, which may be a path) or, if empty, with the
+/// manifest's bare name on the search path.
+DomainTheory load_checked(const fs::path& dir, PluginRegistry& registry, const DomainTheoryExpectation& expected,
+                          const std::string& context, const std::string& plugin) {
     DomainTheory dt;
     dt.manifest = read_domain_theory_manifest(dir, expected, context);
     const auto n = static_cast<Index>(dt.manifest["observation_dim"].get<long long>());
     std::vector<std::shared_ptr<const DifferentiableModel>> models;
     for (const auto& name : dt.manifest["models"]) {
-        auto loaded = load_model_file(dir / name.get<std::string>(), registry);
+        const fs::path file = model_path(dir, name.get<std::string>(), context);
+        const ModelFileExpectation shape{n, n + 1, plugin};
+        auto loaded = load_model_file(file, registry, shape);
         if (loaded.model->input_dim() != n || loaded.model->output_dim() != n + 1)
             throw DimensionError(fmt::format("{}: {} maps {} -> {}, the manifest says {} -> {}", context,
-                                             (dir / name.get<std::string>()).string(), loaded.model->input_dim(),
-                                             loaded.model->output_dim(), n, n + 1));
+                                             file.string(), loaded.model->input_dim(), loaded.model->output_dim(),
+                                             n, n + 1));
         models.push_back(std::move(loaded.model));
     }
     dt.models = std::make_shared<rl::ActionModels>(models, n, dt.manifest["payoff_scale"].get<double>());
@@ -174,11 +351,19 @@ DomainTheory load_domain_theory(const fs::path& dir, PluginRegistry& registry,
     return dt;
 }
 
+}  // namespace
+
+DomainTheory load_domain_theory(const fs::path& dir, PluginRegistry& registry,
+                                const DomainTheoryExpectation& expected, const std::string& context) {
+    return load_checked(dir, registry, expected, context, "");
+}
+
 DomainTheoryCache::DomainTheoryCache(fs::path root, PluginRegistry& registry)
     : root_(std::move(root)), registry_(registry) {}
 
 DomainTheory DomainTheoryCache::get(const DomainTheorySettings& settings) {
-    const std::string key = settings.key();
+    const json versions = settings.code_versions(registry_);
+    const std::string key = settings.key(versions);
     std::shared_ptr<Entry> entry;
     {
         std::lock_guard lock(mutex_);
@@ -193,15 +378,16 @@ DomainTheory DomainTheoryCache::get(const DomainTheorySettings& settings) {
         return copy;
     }
     const fs::path dir = root_ / key;
+    const FolderLock folder_lock(dir);  // another process may be training this very key
     DomainTheory dt;
     if (fs::exists(dir / "manifest.json")) {
         const DomainTheoryExpectation expected{settings.env_plugin, settings.env_params, 0, 0};
-        dt = load_domain_theory(dir, registry_, expected, "domain-theory cache");
+        dt = load_checked(dir, registry_, expected, "domain-theory cache", settings.plugin);
         if (dt.manifest.value("key", std::string()) != key)
             throw ConfigError("domain-theory cache: " + dir.string() + " holds another domain theory (key " +
                               dt.manifest.value("key", std::string("?")) + ")");
     } else {
-        dt = train_domain_theory(settings, registry_, dir);
+        dt = train_into(settings, versions, registry_, dir);
     }
     entry->value = std::make_shared<DomainTheory>(dt);
     return dt;

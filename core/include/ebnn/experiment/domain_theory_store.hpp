@@ -1,8 +1,18 @@
 #pragma once
 // Trained domain theories on disk: a folder with manifest.json (environment,
-// dimensions, training settings, seed, test RMS) and one model file per
-// action (ebnn::save_model_file). A cache keyed by the resolved settings lets
-// a sweep train every domain theory once, even across threads and configs.
+// dimensions, training settings, seed, test RMS, the versions of the code
+// that trained it) and one model file per action (ebnn::save_model_file). A
+// cache keyed by the resolved settings and those versions lets a sweep train
+// every domain theory once, even across threads, configs and processes,
+// and never reuses action models an older build trained.
+//
+// A folder is written under an exclusive lock (a `flock` on its
+// `.ebnn-write.lock`, which stays behind, empty): one writer at a time, across
+// processes. The manifest goes last and is removed before a rewrite, so its
+// presence means the folder is complete. Temporary files a killed writer
+// left behind are never read (only the files the manifest names are), and
+// the next writer of that folder deletes them: while it holds the lock, no
+// live writer can own them.
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -39,8 +49,12 @@ struct DomainTheorySettings {
     static DomainTheorySettings from_config(const nlohmann::json& config, std::uint64_t run_seed);
 
     nlohmann::json to_json() const;
-    /// Hex digest of to_json(): the cache key.
-    std::string key() const;
+    /// The code that trains it: {"ebnn": kVersion, "plugin_api": N,
+    /// "plugins": {"<name>": "<version>"}} for the environment and the
+    /// approximator plugin (PluginRegistry::info; loads them).
+    nlohmann::json code_versions(PluginRegistry& registry) const;
+    /// Hex digest of to_json() and `code_versions`: the cache key.
+    std::string key(const nlohmann::json& code_versions) const;
 };
 
 struct DomainTheory {
@@ -51,7 +65,8 @@ struct DomainTheory {
     bool trained_now = false;  ///< false: loaded from disk
 };
 
-/// Sample, train, measure and save into `dir` (atomically per file).
+/// Sample, train, measure and save into `dir` (atomically per file, the
+/// manifest last, under the folder's lock; see above).
 DomainTheory train_domain_theory(const DomainTheorySettings& settings, PluginRegistry& registry,
                                  const std::filesystem::path& dir);
 
@@ -63,13 +78,18 @@ struct DomainTheoryExpectation {
     int action_count = 0;
 };
 
-/// Read manifest.json of `dir` and check it (ConfigError naming `context`
-/// for a missing or malformed manifest or another environment,
-/// DimensionError for other dimensions). Does not load the models.
+/// Read manifest.json of `dir` and check it: ConfigError naming `context`
+/// for a missing manifest or another environment, DimensionError for other
+/// dimensions, ModelFileError naming the file and the key for a malformed
+/// manifest (a field of the wrong type, a plugin named by a path, a model
+/// file name that is not a plain name inside the folder). Does not load the
+/// models.
 nlohmann::json read_domain_theory_manifest(const std::filesystem::path& dir,
                                            const DomainTheoryExpectation& expected, const std::string& context);
 
-/// Check and load a saved domain theory.
+/// Check and load a saved domain theory; every model file must resolve to a
+/// file inside `dir` and have the manifest's dimensions (checked before the
+/// model is built).
 DomainTheory load_domain_theory(const std::filesystem::path& dir, PluginRegistry& registry,
                                 const DomainTheoryExpectation& expected, const std::string& context);
 
