@@ -30,4 +30,5 @@ install(FILES
   "${CMAKE_CURRENT_BINARY_DIR}/ebnnConfig.cmake"
   "${CMAKE_CURRENT_BINARY_DIR}/ebnnConfigVersion.cmake"
   "${CMAKE_CURRENT_LIST_DIR}/EbnnPlugin.cmake"
+  "${CMAKE_CURRENT_LIST_DIR}/WriteBuildVersion.cmake"
   DESTINATION "${EBNN_INSTALL_CMAKE_DIR}")

@@ -4,7 +4,11 @@ file(GLOB EBNN_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*
                                              "${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp")
 add_library(ebnn_core SHARED ${EBNN_CORE_SOURCES})
 add_library(ebnn::core ALIAS ebnn_core)
-configure_file(version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/include/ebnn/version.hpp" @ONLY)
+# ebnn::kVersion: the project version plus `git describe --dirty`, refreshed
+# at every build (cmake/WriteBuildVersion.cmake).
+ebnn_build_version(ebnn_core_version OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/include/ebnn/version.hpp"
+  NAMESPACE ebnn NAME kVersion VERSION "${PROJECT_VERSION}" SOURCE_DIR "${PROJECT_SOURCE_DIR}")
+add_dependencies(ebnn_core ebnn_core_version)
 target_include_directories(ebnn_core PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>"

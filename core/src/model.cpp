@@ -6,6 +6,8 @@
 
 namespace ebnn {
 
+DifferentiableModel::~DifferentiableModel() = default;
+
 void DifferentiableModel::check_input(ConstVectorRef x) const {
     if (x.size() != input_dim())
         throw DimensionError("model expects an input of size " + std::to_string(input_dim()) +

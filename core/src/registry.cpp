@@ -32,6 +32,39 @@ struct PluginRegistry::Loaded {
 
 namespace {
 
+// A loaded plugin library stays loaded until the process exits. Objects and
+// exceptions a plugin made point into its code (vtables, type_info, string
+// literals); reference counts cannot see an exception in flight or an object
+// whose owner is being destroyed while the stack unwinds, so unloading is
+// never safe in general. The table is deliberately never destroyed: static
+// destructors at exit must not unload either.
+void keep_loaded(std::shared_ptr<boost::dll::shared_library> library) {
+    static std::mutex mutex;
+    static auto* kept = new std::vector<std::shared_ptr<boost::dll::shared_library>>;
+    std::lock_guard lock(mutex);
+    kept->push_back(std::move(library));
+}
+
+std::string prefixed(const std::string& context) { return context.empty() ? std::string() : context + ": "; }
+
+// Calls a plugin's factory. Whatever it throws comes out as an ebnn::Error
+// naming the plugin and `context`: a std::exception of the plugin's own
+// becomes a PluginError, and a non-standard one (an int, say) no longer
+// aborts the host.
+template <class Factory>
+auto call_factory(const std::string& name, const std::string& context, Factory&& factory) {
+    const std::string where = prefixed(context) + "plugin '" + name + "': ";
+    try {
+        return factory();
+    } catch (const Error& e) {
+        rethrow_with_prefix(e, where);
+    } catch (const std::exception& e) {
+        throw PluginError(where + e.what());
+    } catch (...) {
+        throw PluginError(where + "its factory threw an exception that is not a std::exception");
+    }
+}
+
 // Boost.DLL 1.74 swallows dlerror(); ask the loader again for its own words.
 std::string loader_message(const fs::path& file) {
     ::dlerror();
@@ -90,6 +123,7 @@ std::shared_ptr<PluginRegistry::Loaded> PluginRegistry::load_file(const fs::path
     } catch (const std::exception&) {
         throw PluginError("cannot load plugin " + file.string() + ": " + loader_message(file));
     }
+    keep_loaded(loaded->library);
     if (!loaded->library->has(EBNN_PLUGIN_ENTRY_SYMBOL))
         throw PluginError(file.string() + " is not an EBNN plugin: it does not export " +
                           EBNN_PLUGIN_ENTRY_SYMBOL);
@@ -100,11 +134,29 @@ std::shared_ptr<PluginRegistry::Loaded> PluginRegistry::load_file(const fs::path
         throw PluginError("plugin " + file.string() + " was built for EBNN plugin API version " +
                           std::to_string(entry->api_version) + ", this host speaks version " +
                           std::to_string(kPluginApiVersion) + "; rebuild the plugin");
+    // The fingerprint's own size first: its layout is part of API version 2.
+    const AbiFingerprint host = abi_fingerprint();
+    if (entry->abi.fingerprint_size != host.fingerprint_size)
+        throw PluginError("plugin " + file.string() + " carries an ABI fingerprint of " +
+                          std::to_string(entry->abi.fingerprint_size) + " bytes, this host expects " +
+                          std::to_string(host.fingerprint_size) + "; rebuild the plugin against these headers");
+    if (const auto differences = abi_differences(entry->abi, host); !differences.empty())
+        throw PluginError("plugin " + file.string() +
+                          " was built with another ABI than this host; rebuild it against these headers "
+                          "and with the same compiler settings. Differences:" + differences);
+    if (entry->kind != PluginKind::approximator && entry->kind != PluginKind::environment)
+        throw PluginError(file.string() + ": malformed plugin entry: kind " +
+                          std::to_string(static_cast<std::uint32_t>(entry->kind)) + " is neither 1 (" +
+                          to_string(PluginKind::approximator) + ") nor 2 (" + to_string(PluginKind::environment) +
+                          ")");
+    if (!entry->name || !*entry->name) throw PluginError(file.string() + ": malformed plugin entry: no name");
+    if (!entry->parameter_schema)
+        throw PluginError(file.string() + ": malformed plugin entry: no parameter schema");
     const bool factory_ok = entry->kind == PluginKind::approximator ? entry->create_approximator != nullptr
-                          : entry->kind == PluginKind::environment  ? entry->create_environment != nullptr
-                                                                    : false;
-    if (!entry->name || !entry->parameter_schema || !factory_ok)
-        throw PluginError(file.string() + ": malformed plugin entry (name, schema or factory missing)");
+                                                                    : entry->create_environment != nullptr;
+    if (!factory_ok)
+        throw PluginError(file.string() + ": malformed plugin entry: kind " + to_string(entry->kind) +
+                          " but no " + to_string(entry->kind) + " factory");
     loaded->entry = entry;
     auto& info = loaded->info;
     info.name = entry->name;
@@ -177,8 +229,7 @@ nlohmann::json PluginRegistry::resolve_params(const std::string& name, const nlo
                                               const std::string& context) {
     const auto& schema = info(name).parameter_schema;
     const nlohmann::json resolved = with_defaults(params.is_null() ? nlohmann::json::object() : params, schema);
-    validate_json(resolved, schema,
-                  (context.empty() ? std::string() : context + ": ") + "parameters of plugin '" + name + "'");
+    validate_json(resolved, schema, prefixed(context) + "parameters of plugin '" + name + "'");
     return resolved;
 }
 
@@ -186,7 +237,7 @@ namespace {
 
 void require_kind(const PluginInfo& info, PluginKind wanted, const std::string& context) {
     if (info.kind != wanted)
-        throw PluginError((context.empty() ? std::string() : context + ": ") + "plugin '" + info.name +
+        throw PluginError(prefixed(context) + "plugin '" + info.name +
                           "' is an " + to_string(info.kind) + ", but an " + to_string(wanted) +
                           " is needed here");
 }
@@ -201,10 +252,10 @@ std::shared_ptr<Approximator> PluginRegistry::create_approximator(const std::str
     if (spec.input_dim <= 0 || spec.output_dim <= 0)
         throw DimensionError("approximator '" + name + "' needs positive input and output sizes");
     spec.params = resolve_params(name, spec.params, context);
-    std::unique_ptr<Approximator> made = loaded->entry->create_approximator(spec);
-    if (!made) throw PluginError("plugin '" + name + "' returned no approximator");
-    // The deleter holds the library: it stays mapped while the object lives.
-    return {made.release(), [library = loaded->library](Approximator* p) { delete p; }};
+    std::unique_ptr<Approximator> made =
+        call_factory(name, context, [&] { return loaded->entry->create_approximator(spec); });
+    if (!made) throw PluginError(prefixed(context) + "plugin '" + name + "' returned no approximator");
+    return made;
 }
 
 std::shared_ptr<Environment> PluginRegistry::create_environment(const std::string& name,
@@ -213,9 +264,10 @@ std::shared_ptr<Environment> PluginRegistry::create_environment(const std::strin
     auto loaded = load(name);
     require_kind(loaded->info, PluginKind::environment, context);
     const auto resolved = resolve_params(name, params, context);
-    std::unique_ptr<Environment> made = loaded->entry->create_environment(resolved);
-    if (!made) throw PluginError("plugin '" + name + "' returned no environment");
-    return {made.release(), [library = loaded->library](Environment* p) { delete p; }};
+    std::unique_ptr<Environment> made =
+        call_factory(name, context, [&] { return loaded->entry->create_environment(resolved); });
+    if (!made) throw PluginError(prefixed(context) + "plugin '" + name + "' returned no environment");
+    return made;
 }
 
 }  // namespace ebnn

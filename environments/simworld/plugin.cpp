@@ -2,6 +2,7 @@
 #include <memory>
 
 #include <ebnn_plugin_schema.hpp>
+#include <ebnn_plugin_version.hpp>
 
 #include "ebnn/plugin.hpp"
 #include "simworld.hpp"
@@ -14,6 +15,6 @@ std::unique_ptr<ebnn::Environment> create(const nlohmann::json& params) {
 
 }  // namespace
 
-EBNN_ENVIRONMENT_PLUGIN("simworld", "1.0.0",
+EBNN_ENVIRONMENT_PLUGIN("simworld", ebnn_plugin_build::version,
                         "Simulated robot world (Thrun 1995, Fig. 12): reach a goal around an obstacle",
                         ebnn_plugin_schema::text, create)

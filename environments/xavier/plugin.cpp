@@ -2,6 +2,7 @@
 #include <memory>
 
 #include <ebnn_plugin_schema.hpp>
+#include <ebnn_plugin_version.hpp>
 
 #include "ebnn/plugin.hpp"
 #include "xavier.hpp"
@@ -14,6 +15,6 @@ std::unique_ptr<ebnn::Environment> create(const nlohmann::json& params) {
 
 }  // namespace
 
-EBNN_ENVIRONMENT_PLUGIN("xavier", "1.0.0",
+EBNN_ENVIRONMENT_PLUGIN("xavier", ebnn_plugin_build::version,
                         "Simulated Xavier task (Thrun 1995, Sec. 4.2): servo to a marker with sonar, laser and camera",
                         ebnn_plugin_schema::text, create)

@@ -1,5 +1,6 @@
 // The plugin entry of `mlp`: factory and embedded parameter schema.
 #include <ebnn_plugin_schema.hpp>
+#include <ebnn_plugin_version.hpp>
 
 #include "ebnn/plugin.hpp"
 #include "mlp_model.hpp"
@@ -12,6 +13,6 @@ std::unique_ptr<ebnn::Approximator> create(const ebnn::ApproximatorSpec& spec) {
 
 }  // namespace
 
-EBNN_APPROXIMATOR_PLUGIN("mlp", "1.0.0",
+EBNN_APPROXIMATOR_PLUGIN("mlp", ebnn_plugin_build::version,
                          "Fully connected network fitted to values and slopes (Tangent-Prop)",
                          ebnn_plugin_schema::text, create)

@@ -3,6 +3,7 @@
 #include <string>
 
 #include <ebnn_plugin_schema.hpp>
+#include <ebnn_plugin_version.hpp>
 
 #include "ebnn/error.hpp"
 #include "ebnn/plugin.hpp"
@@ -36,6 +37,6 @@ std::unique_ptr<ebnn::Approximator> create(const ebnn::ApproximatorSpec& spec) {
 
 }  // namespace
 
-EBNN_APPROXIMATOR_PLUGIN("nearest", "1.0.0",
+EBNN_APPROXIMATOR_PLUGIN("nearest", ebnn_plugin_build::version,
                          "Memory-based approximator: first-order Taylor expansion from the k nearest stored points",
                          ebnn_plugin_schema::text, create)

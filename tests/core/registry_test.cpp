@@ -1,7 +1,10 @@
 #include <catch2/catch.hpp>
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <fstream>
+#include <typeinfo>
 
 #include "ebnn/error.hpp"
 #include "ebnn/registry.hpp"
@@ -95,8 +98,9 @@ TEST_CASE("created objects outlive the registry that loaded them") {
         model = registry.create_approximator("toy-linear", s);
         env = registry.create_environment("toy-env", {});
     }
-    // The registry is gone: the libraries must still be mapped (the objects'
-    // deleters hold them), so virtual calls and destruction keep working.
+    // The registry is gone: the libraries must still be mapped (they stay
+    // loaded for the life of the process), so virtual calls and destruction
+    // keep working.
     CHECK(model->predict(ebnn::Vector::Zero(1))[0] == 2.5);
     env->reset(2);
     CHECK(env->step(1).terminated);
@@ -115,4 +119,83 @@ TEST_CASE("discover lists valid plugins and reports broken ones") {
     CHECK(has("toy-env"));
     CHECK_FALSE(has("future-api"));
     CHECK(problems.size() >= 2);  // future-api and no-entry
+}
+
+TEST_CASE("an ebnn::Error from a plugin's factory keeps its class and gains the context") {
+    auto registry = test_registry();
+    auto s = spec(2, 1);
+    s.params = {{"factory_throws", "config_error"}};
+    CHECK_THROWS_AS(registry.create_approximator("throwing", s, "exp.json: /q_function/params"), ebnn::ConfigError);
+    CHECK_THROWS_WITH(registry.create_approximator("throwing", s, "exp.json: /q_function/params"),
+                      "exp.json: /q_function/params: plugin 'throwing': /size: must be at most 3, got 7");
+}
+
+TEST_CASE("a factory's std::runtime_error or int becomes a PluginError naming the plugin") {
+    auto registry = test_registry();
+    auto s = spec(2, 1);
+    s.params = {{"factory_throws", "runtime_error"}};
+    CHECK_THROWS_AS(registry.create_approximator("throwing", s, "exp.json: /q"), ebnn::PluginError);
+    CHECK_THROWS_WITH(registry.create_approximator("throwing", s, "exp.json: /q"),
+                      "exp.json: /q: plugin 'throwing': cannot open /dev/gpu0");
+    s.params = {{"factory_throws", "int"}};  // aborted the host before (std::terminate)
+    CHECK_THROWS_WITH(registry.create_approximator("throwing", s, "exp.json: /q"),
+                      Contains("plugin 'throwing'") && Contains("not a std::exception"));
+}
+
+TEST_CASE("an exception a plugin object throws survives the registry and the object") {
+    // The defect: ebnn::Error's vtable lived in the plugin (hidden, inline),
+    // and the registry and the object, destroyed while the stack unwinds,
+    // unloaded the library before the handler called what(): SIGSEGV.
+    std::string message;
+    bool core_type = false;
+    try {
+        auto registry = test_registry();
+        auto s = spec(2, 1);
+        s.params = {{"fit_throws", true}};
+        auto model = registry.create_approximator("throwing", s);
+        ebnn::TrainingSet data;
+        model->fit(data);
+    } catch (const ebnn::Error& e) {
+        message = e.what();
+        core_type = typeid(e) == typeid(ebnn::NumericalError);
+    }
+    CHECK(message == "throwing: loss became NaN in epoch 3");
+    CHECK(core_type);
+}
+
+TEST_CASE("a plugin library stays loaded after its registry and objects are gone") {
+    std::filesystem::path file;
+    {
+        auto registry = test_registry();
+        file = registry.info("toy-linear").file;
+        registry.create_approximator("toy-linear", spec(1, 1));
+    }
+    void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_NOLOAD);
+    CHECK(handle != nullptr);
+    if (handle) ::dlclose(handle);  // drops only the reference RTLD_NOLOAD added
+}
+
+TEST_CASE("a plugin built with another ABI is refused, naming what differs") {
+    auto registry = test_registry();
+    CHECK_THROWS_AS(registry.info("abi-mismatch"), ebnn::PluginError);
+    CHECK_THROWS_WITH(registry.info("abi-mismatch"),
+                      Contains("ebnn-abi-mismatch.so") && Contains("another ABI") &&
+                          Contains("EIGEN_MAX_ALIGN_BYTES: plugin 64, host " +
+                                   std::to_string(EIGEN_MAX_ALIGN_BYTES)));
+}
+
+TEST_CASE("an ABI fingerprint reports every field that differs") {
+    const auto host = ebnn::abi_fingerprint();
+    CHECK(ebnn::abi_differences(host, host).empty());
+    auto other = host;
+    other.eigen_version = 30309;
+    other.cxx11_string_abi = 0;
+    const auto text = ebnn::abi_differences(other, host);
+    CHECK_THAT(text, Contains("Eigen version: plugin 3.3.9, host ") && Contains("_GLIBCXX_USE_CXX11_ABI: plugin 0, host 1"));
+}
+
+TEST_CASE("a plugin entry of an unknown kind is refused, naming the kind") {
+    auto registry = test_registry();
+    CHECK_THROWS_WITH(registry.info("bad-kind"), Contains("ebnn-bad-kind.so") && Contains("kind 7") &&
+                                                     Contains("neither 1 (approximator) nor 2 (environment)"));
 }

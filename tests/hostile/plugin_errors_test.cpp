@@ -54,3 +54,35 @@ TEST_CASE("an ebnn::ConfigError from an environment plugin's factory is reported
     CHECK_THAT(outcome.err, StartsWith("ebnn: error: "));
     CHECK_THAT(outcome.err, Contains("start_region"));
 }
+
+TEST_CASE("an ebnn::Error thrown by a plugin object during a run is reported intact") {
+    ScratchDir dir("fit-error");
+    auto config = quick_config();
+    config["q_function"] = {{"plugin", "throwing"}, {"params", {{"fit_throws", true}}}};
+    const auto outcome = run_config(dir, config, {"--plugin-path", test_plugin_dir().string()});
+    INFO(outcome.err);
+    CHECK(outcome.exit_code == 2);
+    CHECK_THAT(outcome.err, StartsWith("ebnn: error: ") && Contains("throwing: loss became NaN in epoch 3"));
+}
+
+TEST_CASE("a factory that throws an int is reported, naming the plugin, not an abort") {
+    ScratchDir dir("factory-int");
+    auto config = quick_config();
+    config["q_function"] = {{"plugin", "throwing"}, {"params", {{"factory_throws", "int"}}}};
+    const auto outcome = run_config(dir, config, {"--plugin-path", test_plugin_dir().string()});
+    INFO(outcome.err);
+    CHECK(outcome.exit_code == 2);
+    CHECK_THAT(outcome.err, StartsWith("ebnn: error: exp.json: ") && Contains("plugin 'throwing'") &&
+                                Contains("not a std::exception"));
+    CHECK_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+TEST_CASE("a plugin built with another ABI is refused by the program, naming the difference") {
+    ScratchDir dir("abi");
+    const auto outcome =
+        run(ebnn_program(), {"--plugin-path", test_plugin_dir().string(), "check-plugin", "abi-mismatch"}, dir.path);
+    INFO(outcome.out + outcome.err);
+    CHECK(outcome.exit_code != 0);
+    CHECK(outcome.exit_code < 128);
+    CHECK_THAT(outcome.out + outcome.err, Contains("EIGEN_MAX_ALIGN_BYTES: plugin 64"));
+}

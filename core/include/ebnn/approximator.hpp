@@ -18,8 +18,10 @@ struct FitReport {
     bool early_stopped = false;
 };
 
-class Approximator : public DifferentiableModel {
+class EBNN_API Approximator : public DifferentiableModel {
 public:
+    ~Approximator() override;  // defined in the core: see export.hpp
+
     /// Whether fit() uses slope targets. One that does not ignores them.
     virtual bool supports_slopes() const = 0;
 

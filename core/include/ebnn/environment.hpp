@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ebnn/export.hpp"
 #include "ebnn/types.hpp"
 
 namespace ebnn {
@@ -20,9 +21,9 @@ struct StepResult {
     Info info;
 };
 
-class Environment {
+class EBNN_API Environment {
 public:
-    virtual ~Environment() = default;
+    virtual ~Environment();  // defined in the core: see export.hpp
     virtual Index observation_dim() const = 0;
     virtual int action_count() const = 0;
     /// Start an episode. The same seed gives the same start.

@@ -6,13 +6,14 @@
 //  * outputs are written into caller-sized buffers (no hidden allocation on
 //    the hot path);
 //  * vjp(x, v) = v^T * J(x), where J(x) is the output_dim x input_dim Jacobian.
+#include "ebnn/export.hpp"
 #include "ebnn/types.hpp"
 
 namespace ebnn {
 
-class DifferentiableModel {
+class EBNN_API DifferentiableModel {
 public:
-    virtual ~DifferentiableModel() = default;
+    virtual ~DifferentiableModel();  // defined in the core: see export.hpp
 
     virtual Index input_dim() const = 0;
     virtual Index output_dim() const = 0;

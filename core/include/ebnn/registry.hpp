@@ -1,6 +1,9 @@
 #pragma once
-// Finds plugins by name on a search path, loads them with Boost.DLL, and
-// creates objects that keep their library loaded for as long as they live.
+// Finds plugins by name on a search path, loads them with Boost.DLL, checks
+// their API version and ABI fingerprint, and creates their objects. A
+// library once loaded stays loaded until the process exits (registry.cpp
+// says why), so an object or an exception a plugin made never outlives its
+// code.
 //
 // Search order: directories given explicitly (e.g. --plugin-path), then
 // $EBNN_PLUGIN_PATH (colon-separated), then the build tree's plugin folder,
@@ -47,7 +50,9 @@ public:
     const PluginInfo& info(const std::string& name);
 
     /// Validate `spec.params` against the plugin's schema (filling defaults),
-    /// then create. `context` prefixes error messages (e.g. "exp.json: /q").
+    /// then create. `context` prefixes error messages (e.g. "exp.json: /q"),
+    /// including whatever the factory throws: an ebnn::Error keeps its
+    /// class, anything else becomes a PluginError naming the plugin.
     std::shared_ptr<Approximator> create_approximator(const std::string& name,
                                                       ApproximatorSpec spec,
                                                       const std::string& context = "");

@@ -17,4 +17,3 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 ebnn_add_plugin(NAME rbf
   SOURCES rbf_network.cpp rbf_plugin.cpp
   SCHEMA rbf.schema.json)
-target_compile_definitions(ebnn-rbf PRIVATE EBNN_RBF_VERSION="${PROJECT_VERSION}")

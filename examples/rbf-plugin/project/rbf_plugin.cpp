@@ -4,6 +4,7 @@
 
 #include <ebnn/plugin.hpp>
 #include <ebnn_plugin_schema.hpp>
+#include <ebnn_plugin_version.hpp>
 
 #include "rbf_network.hpp"
 
@@ -25,6 +26,6 @@ std::unique_ptr<ebnn::Approximator> make_rbf(const ebnn::ApproximatorSpec& spec)
 
 }  // namespace
 
-EBNN_APPROXIMATOR_PLUGIN("rbf", EBNN_RBF_VERSION,
+EBNN_APPROXIMATOR_PLUGIN("rbf", ebnn_plugin_build::version,
                          "Gaussian RBF network; values and slopes by linear least squares",
                          ebnn_plugin_schema::text, make_rbf)
