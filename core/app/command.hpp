@@ -15,7 +15,10 @@ struct GlobalOptions {
     std::vector<std::filesystem::path> plugin_path;
 };
 
-/// Adds a subcommand to `app`; returns the function that runs it (exit code).
+/// Adds a subcommand to `app`; returns the function that runs it. That
+/// function returns an exit code of exit_codes.hpp (success, or a check that
+/// found failures) and reports every other failure by throwing: ebnn::Error
+/// for what the user can fix; main maps exceptions to exit codes.
 using CommandSetup = std::function<std::function<int()>(CLI::App& app, const GlobalOptions& global)>;
 
 struct CommandRegistration {

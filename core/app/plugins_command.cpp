@@ -5,7 +5,9 @@
 #include <fmt/format.h>
 
 #include "command.hpp"
+#include "ebnn/error.hpp"
 #include "ebnn/registry.hpp"
+#include "exit_codes.hpp"
 
 namespace ebnn::app {
 namespace {
@@ -18,6 +20,14 @@ const CommandRegistration registration{"plugins", [](CLI::App& app, const Global
         PluginRegistry registry(global.plugin_path);
         std::vector<std::string> problems;
         const auto plugins = registry.discover(&problems);
+        for (const auto& problem : problems) std::cerr << "ebnn: warning: " << problem << "\n";
+        if (plugins.empty()) {
+            // Nothing to list is a set-up the user must fix (a wrong
+            // --plugin-path or $EBNN_PLUGIN_PATH), not an empty success.
+            std::string searched;
+            for (const auto& dir : registry.search_path()) searched += "\n  " + dir.string();
+            throw PluginError("no plugins found; searched:" + searched);
+        }
         if (*show_path) {
             std::cout << "search path:\n";
             for (const auto& dir : registry.search_path()) std::cout << "  " << dir.string() << "\n";
@@ -26,13 +36,7 @@ const CommandRegistration registration{"plugins", [](CLI::App& app, const Global
         for (const auto& p : plugins)
             std::cout << fmt::format("{:<14} {:<13} {:>3}  {:<8} {}\n", p.name, to_string(p.kind),
                                      p.api_version, p.version, p.file.string());
-        for (const auto& problem : problems) std::cerr << "warning: " << problem << "\n";
-        if (plugins.empty()) {
-            std::cerr << "no plugins found; searched:\n";
-            for (const auto& dir : registry.search_path()) std::cerr << "  " << dir.string() << "\n";
-            return 1;
-        }
-        return 0;
+        return kExitSuccess;
     });
 }};
 

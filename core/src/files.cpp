@@ -1,12 +1,11 @@
 #include "ebnn/files.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 
 #include "ebnn/error.hpp"
 #include "ebnn/random.hpp"
@@ -22,7 +21,9 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     // Unique per process and call, so concurrent writers never share a temp file.
     static thread_local Rng rng(derive_seed(static_cast<std::uint64_t>(::getpid()), "tmpfile") ^
                                 reinterpret_cast<std::uintptr_t>(&content));
-    std::string tmp_name = path.filename().string();  // (appending, not "." + name: GCC 12 -Wrestrict)
+    // At most 200 bytes of the name, so that the temporary's name stays within
+    // NAME_MAX (255) whenever the final name does.
+    std::string tmp_name = path.filename().string().substr(0, 200);  // (appending, not "." + name: GCC 12 -Wrestrict)
     tmp_name.insert(0, 1, '.');
     tmp_name += ".tmp" + std::to_string(rng.next());
     const fs::path tmp = dir / tmp_name;
@@ -53,13 +54,74 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename");
 }
 
-std::string read_file(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error("cannot open " + path.string() + ": " + std::strerror(errno));
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    if (in.bad()) throw Error("cannot read " + path.string());
-    return std::move(buffer).str();
+namespace {
+
+// "a FIFO": what a file that is not a regular file is, for the message.
+const char* file_kind(mode_t mode) {
+    if (S_ISDIR(mode)) return "a directory";
+    if (S_ISFIFO(mode)) return "a FIFO";
+    if (S_ISCHR(mode)) return "a character device";
+    if (S_ISBLK(mode)) return "a block device";
+    if (S_ISSOCK(mode)) return "a socket";
+    return "not a file";
+}
+
+void require_regular(const std::filesystem::path& path, const struct stat& st, std::uintmax_t max_bytes) {
+    if (!S_ISREG(st.st_mode))
+        throw Error(path.string() + ": not a regular file (" + file_kind(st.st_mode) + ")");
+    if (static_cast<std::uintmax_t>(st.st_size) > max_bytes)
+        throw Error(path.string() + ": too large (" + std::to_string(st.st_size) + " bytes; the limit is " +
+                    format_bytes(max_bytes) + ")");
+}
+
+struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+};
+
+}  // namespace
+
+std::string format_bytes(std::uintmax_t bytes) {
+    constexpr std::uintmax_t kib = 1024;
+    if (bytes >= kib * kib * kib && bytes % (kib * kib * kib) == 0) return std::to_string(bytes >> 30) + " GiB";
+    if (bytes >= kib * kib && bytes % (kib * kib) == 0) return std::to_string(bytes >> 20) + " MiB";
+    if (bytes >= kib && bytes % kib == 0) return std::to_string(bytes >> 10) + " KiB";
+    return std::to_string(bytes) + " bytes";
+}
+
+std::string read_file(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+    auto fail = [&](const char* what) {
+        throw Error(path.string() + ": " + what + ": " + std::strerror(errno));
+    };
+    // stat first, so that a FIFO or a device is never opened at all (opening
+    // a FIFO blocks until a writer appears; a device may act on open) ...
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) fail("cannot open");
+    require_regular(path, st, max_bytes);
+    // ... and again on what was opened (without blocking), in case the path
+    // was replaced in between.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) fail("cannot open");
+    const FdCloser closer{fd};
+    if (::fstat(fd, &st) != 0) fail("cannot read");
+    require_regular(path, st, max_bytes);
+
+    std::string bytes;
+    bytes.reserve(static_cast<std::size_t>(st.st_size));
+    char buffer[65536];
+    for (;;) {
+        const ssize_t n = ::read(fd, buffer, sizeof buffer);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            fail("cannot read");
+        }
+        if (n == 0) break;
+        // The size can grow after fstat (or be 0, as in /proc): check as we go.
+        if (bytes.size() + static_cast<std::size_t>(n) > max_bytes)
+            throw Error(path.string() + ": too large (the limit is " + format_bytes(max_bytes) + ")");
+        bytes.append(buffer, static_cast<std::size_t>(n));
+    }
+    return bytes;
 }
 
 }  // namespace ebnn
