@@ -56,8 +56,8 @@ TEST_CASE("explain builds a proof tree whose leaves are the weakest precondition
     REQUIRE(proof->rule);
     CHECK(proof->rule->line == 10);
     REQUIRE(proof->children.size() == 2);
-    CHECK(proof->children[0].predicate == "is_liftable");
-    CHECK(proof->children[0].rule->body == std::vector<std::string>{"made_of_Styrofoam", "upward_concave"});
+    CHECK(proof->children[0]->predicate == "is_liftable");
+    CHECK(proof->children[0]->rule->body == std::vector<std::string>{"made_of_Styrofoam", "upward_concave"});
     CHECK(analyze(*proof).body ==
           std::vector<std::string>{"made_of_Styrofoam", "upward_concave", "open_vessel", "flat_bottom"});
     CHECK_FALSE(explain(t, "is_cup", facts(figure1_examples()[1].object)));  // no open vessel

@@ -9,7 +9,13 @@
 namespace ebnn::cup {
 
 namespace {
-void print_indented_proof(std::ostream& out, const ProofNode& proof, const HornTheory& theory) {
+void print_indented_proof(std::ostream& out, const ProofNode& proof, const HornTheory& theory, std::size_t example) {
+    // Checked before printing, so that a refused proof prints nothing.
+    if (const std::size_t lines = proof_lines(proof); lines > kMaxProofLines)
+        throw RuleFileError(theory.file(), proof.rule ? proof.rule->line : 0,
+                            fmt::format("the proof of '{}' for example {} is {} lines long, more than the limit of "
+                                        "{} (kMaxProofLines)",
+                                        proof.predicate, example, lines, kMaxProofLines));
     std::ostringstream tree;
     print_proof(tree, proof, std::filesystem::path(theory.file()).filename().string());
     std::istringstream lines(tree.str());
@@ -27,7 +33,7 @@ EblOutcome run_ebl(const HornTheory& theory, const std::vector<LabelledObject>& 
             if (proof) {
                 ++outcome.negatives_proved;
                 out << "  the theory proves is_cup for this NEGATIVE example: it contradicts the data\n";
-                print_indented_proof(out, *proof, theory);
+                print_indented_proof(out, *proof, theory, i + 1);
             } else {
                 out << "  negative example: not explained (nothing to learn)\n";
             }
@@ -41,7 +47,7 @@ EblOutcome run_ebl(const HornTheory& theory, const std::vector<LabelledObject>& 
         }
         ++outcome.explained;
         out << "  explain (proof tree):\n";
-        print_indented_proof(out, *proof, theory);
+        print_indented_proof(out, *proof, theory, i + 1);
         Rule rule = analyze(*proof);
         out << "  analyze (weakest precondition = the proof's leaves): " << to_string(rule) << "\n";
         std::string dropped;

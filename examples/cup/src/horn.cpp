@@ -14,8 +14,18 @@ std::string to_string(const Rule& rule) {
     return s + ".";
 }
 
+namespace {
+// "<file>:<line>: <reason>", or "<file>: <reason>" without a line (built by
+// appending: `":" + std::to_string(...)` trips GCC 12's -Wrestrict).
+std::string located(const std::string& file, int line, const std::string& reason) {
+    std::string s = file;
+    if (line > 0) s.append(":").append(std::to_string(line));
+    return s.append(": ").append(reason);
+}
+}  // namespace
+
 RuleFileError::RuleFileError(std::string file_, int line_, std::string reason_)
-    : ConfigError(file_ + ":" + std::to_string(line_) + ": " + reason_),
+    : ConfigError(located(file_, line_, reason_)),
       file(std::move(file_)),
       line(line_),
       reason(std::move(reason_)) {}
@@ -74,10 +84,14 @@ std::vector<Token> tokenize(std::string_view text, const std::string& file) {
 
 }  // namespace
 
-HornTheory HornTheory::parse(std::string_view text, std::string file,
-                             const std::vector<std::string>& features) {
+HornTheory HornTheory::parse(std::string_view text, std::string file, const std::vector<std::string>& features,
+                             const RuleLimits& limits) {
     HornTheory theory;
     theory.file_ = std::move(file);
+    if (text.size() > limits.max_file_bytes)
+        throw RuleFileError(theory.file_, 0,
+                            "the rule file is " + std::to_string(text.size()) + " bytes, more than the limit of " +
+                                std::to_string(limits.max_file_bytes) + " (kMaxRuleFileBytes)");
     theory.features_.insert(features.begin(), features.end());
     const auto tokens = tokenize(text, theory.file_);
 
@@ -94,6 +108,10 @@ HornTheory HornTheory::parse(std::string_view text, std::string file,
     while (tokens[pos].kind != Token::end) {
         Rule rule;
         const Token& head = expect(Token::name, "a rule head (a predicate name)");
+        if (theory.rules_.size() == limits.max_rules)
+            throw RuleFileError(theory.file_, head.line,
+                                "more than " + std::to_string(limits.max_rules) +
+                                    " rules, the limit of a rule file (kMaxRules)");
         rule.head = head.text;
         rule.line = head.line;
         expect(Token::neck, "':-' after the head '" + head.text + "' (facts come from the example, not the rule file)");
@@ -109,6 +127,7 @@ HornTheory HornTheory::parse(std::string_view text, std::string file,
             expect(Token::period, "',' or '.' after '" + literal.text + "'");
             break;
         }
+        theory.by_head_[rule.head].push_back(theory.rules_.size());
         theory.rules_.push_back(std::move(rule));
         literal_lines.push_back(std::move(lines));
     }
@@ -127,19 +146,37 @@ HornTheory HornTheory::parse(std::string_view text, std::string file,
                                         "' (neither a feature nor the head of any rule)");
     }
 
-    // Acyclic: depth-first search over head -> body predicates, in file order
-    // so the reported cycle is deterministic.
+    // Acyclic and not too deep: depth-first search over head -> body
+    // predicates, in file order so the reported cycle is deterministic. A
+    // predicate's depth is the most rules a chain from it down to the features
+    // uses (a rule over features only: 1). The search path is a chain too, so
+    // bounding both keeps this recursion, and the prover's, within max_depth.
     enum class Mark { none, active, done };
-    std::map<std::string, Mark, std::less<>> mark;
+    struct State {
+        Mark mark = Mark::none;
+        int depth = 0;
+    };
+    std::map<std::string, State, std::less<>> state;
     std::vector<const Rule*> path;  // rules on the current search path
+    auto too_deep = [&](const Rule& rule) {
+        return RuleFileError(theory.file_, rule.line,
+                             "the rules under '" + rule.head + "' nest more than " +
+                                 std::to_string(limits.max_depth) +
+                                 " deep (a proof of it would chain more rules than the limit, kMaxRuleDepth)");
+    };
     auto visit = [&](auto&& self, const std::string& predicate) -> void {
-        mark[predicate] = Mark::active;
-        for (const auto& rule : theory.rules_) {
-            if (rule.head != predicate) continue;
+        state[predicate].mark = Mark::active;
+        int depth = 0;
+        for (const std::size_t index : theory.rules_for(predicate)) {
+            const Rule& rule = theory.rules_[index];
             path.push_back(&rule);
+            if (path.size() > static_cast<std::size_t>(limits.max_depth)) throw too_deep(*path.front());
             for (const auto& b : rule.body) {
-                if (theory.is_feature(b)) continue;
-                const Mark m = mark[b];
+                if (theory.is_feature(b)) {
+                    depth = std::max(depth, 1);
+                    continue;
+                }
+                const Mark m = state[b].mark;
                 if (m == Mark::active) {
                     // The cycle runs from the first rule on the path whose head is b.
                     auto first = std::find_if(path.begin(), path.end(), [&](const Rule* p) { return p->head == b; });
@@ -151,24 +188,31 @@ HornTheory HornTheory::parse(std::string_view text, std::string file,
                                             "; a Horn domain theory for EBL must be acyclic");
                 }
                 if (m == Mark::none) self(self, b);
+                depth = std::max(depth, 1 + state[b].depth);
+                if (depth > limits.max_depth) throw too_deep(rule);
             }
             path.pop_back();
         }
-        mark[predicate] = Mark::done;
+        state[predicate] = {Mark::done, depth};
     };
     for (const auto& rule : theory.rules_)
-        if (mark[rule.head] == Mark::none) visit(visit, rule.head);
+        if (state[rule.head].mark == Mark::none) visit(visit, rule.head);
     return theory;
 }
 
-HornTheory HornTheory::load(const std::filesystem::path& path, const std::vector<std::string>& features) {
-    return parse(read_file(path), path.string(), features);
+HornTheory HornTheory::load(const std::filesystem::path& path, const std::vector<std::string>& features,
+                            const RuleLimits& limits) {
+    return parse(read_file(path), path.string(), features, limits);
 }
 
 bool HornTheory::is_feature(std::string_view name) const { return features_.find(name) != features_.end(); }
 
-bool HornTheory::has_rules_for(std::string_view head) const {
-    return std::any_of(rules_.begin(), rules_.end(), [&](const Rule& r) { return r.head == head; });
+bool HornTheory::has_rules_for(std::string_view head) const { return by_head_.find(head) != by_head_.end(); }
+
+const std::vector<std::size_t>& HornTheory::rules_for(std::string_view head) const {
+    static const std::vector<std::size_t> none;
+    const auto it = by_head_.find(head);
+    return it == by_head_.end() ? none : it->second;
 }
 
 }  // namespace ebnn::cup
