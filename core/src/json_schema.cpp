@@ -215,8 +215,7 @@ private:
     }
     bool open(nlohmann::json container) {
         if (open_.size() >= kMaxJsonDepth)
-            throw ConfigError(source_ + ": " + path() + ": nested deeper than " + std::to_string(kMaxJsonDepth) +
-                              " levels at line " + std::to_string(line_at(read_so_far())));
+            refuse(read_so_far(), "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
         open_.push_back(place(std::move(container)));
         return true;
     }

@@ -164,6 +164,18 @@ TEST_CASE("output that cannot be written to the standard output is an error, not
                                "cannot write the standard output");
 }
 
+TEST_CASE("`ebnn plugins` finding no plugin at all is a user error, not an empty table", "[cli]") {
+    ScratchDir dir("no-plugins");
+    // The core library away from the build tree (found through
+    // LD_LIBRARY_PATH before the program's RUNPATH): no plugin folder exists
+    // beside it, and EBNN_PLUGIN_PATH is empty.
+    fs::create_directories(dir / "lib");
+    fs::copy_file(ebnn_program().parent_path().parent_path() / "core" / "libebnn_core.so.0",
+                  dir / "lib" / "libebnn_core.so.0");
+    expect_user_error_in_shell(dir, "export LD_LIBRARY_PATH=lib EBNN_PLUGIN_PATH=;", "", {"plugins"},
+                               "no plugins found; searched:");
+}
+
 // ---- output folders ---------------------------------------------------------
 
 TEST_CASE("an --out that cannot be created is a user error naming it", "[out]") {
