@@ -23,10 +23,12 @@ nlohmann::json quick_config() {
     return config;
 }
 
-Outcome run_config(const ScratchDir& dir, const nlohmann::json& config, std::vector<std::string> extra = {}) {
+// `global` goes before the subcommand (e.g. --plugin-path DIR).
+Outcome run_config(const ScratchDir& dir, const nlohmann::json& config, std::vector<std::string> global = {}) {
     write_file(dir / "exp.json", config.dump(2));
-    std::vector<std::string> args{"run", "exp.json", "--quiet", "--out", (dir / "out").string()};
-    args.insert(args.end(), extra.begin(), extra.end());
+    std::vector<std::string> args = global;
+    for (std::string arg : {"run", "exp.json", "--quiet", "--out"}) args.push_back(arg);
+    args.push_back((dir / "out").string());
     return run(ebnn_program(), args, dir.path);
 }
 

@@ -1,10 +1,11 @@
 # Checks that hold for every plugin the project ships, whatever it is.
 ebnn_add_test(NAME test_shipped SOURCES shipped_plugins_test.cpp)
 ebnn_test_uses_plugins(test_shipped EBNN_SHIPPED_PLUGINS mlp nearest simworld xavier)
+target_compile_definitions(test_shipped PRIVATE EBNN_PROJECT_VERSION="${PROJECT_VERSION}")
 
 # The command line as a user meets it.
 add_test(NAME "cli: --version" COMMAND ebnn --version)
-set_tests_properties("cli: --version" PROPERTIES PASS_REGULAR_EXPRESSION "ebnn ${PROJECT_VERSION} \\(plugin API [0-9]+\\)")
+set_tests_properties("cli: --version" PROPERTIES PASS_REGULAR_EXPRESSION "ebnn ${PROJECT_VERSION}(\\+[^ ]+)? \\(plugin API [0-9]+\\)")
 add_test(NAME "cli: --help lists subcommands" COMMAND ebnn --help)
 set_tests_properties("cli: --help lists subcommands" PROPERTIES PASS_REGULAR_EXPRESSION "plugins.*List every plugin")
 add_test(NAME "cli: plugins" COMMAND ebnn plugins)

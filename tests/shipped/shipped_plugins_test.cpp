@@ -5,6 +5,7 @@
 
 #include "ebnn/json_schema.hpp"
 #include "ebnn/registry.hpp"
+#include "ebnn/version.hpp"
 
 namespace {
 
@@ -29,6 +30,18 @@ TEST_CASE("every shipped plugin exports exactly the schema shipped in schemas/pl
         const auto file = std::filesystem::path(EBNN_SOURCE_DIR) / "schemas" / "plugins" / (name + ".schema.json");
         REQUIRE(std::filesystem::exists(file));
         CHECK(info.parameter_schema == ebnn::load_json_file(file));
+    }
+}
+
+TEST_CASE("every shipped plugin reports the version of the code it was built from") {
+    // Was "1.0.0" for every plugin whatever changed; now the project version
+    // plus git describe of the same tree, as the core reports it.
+    ebnn::PluginRegistry registry;
+    const std::string core = ebnn::kVersion;
+    CHECK(core.starts_with(std::string(EBNN_PROJECT_VERSION)));
+    for (const auto& name : shipped()) {
+        INFO("plugin " << name);
+        CHECK(registry.info(name).version == core);
     }
 }
 
