@@ -54,3 +54,23 @@ TEST_CASE("unknown keys and bad values are refused with their JSON path") {
     j["data"]["positive_fraction"] = 1.5;
     CHECK_THROWS_WITH(test::parse(j), Contains("/data/positive_fraction"));
 }
+
+TEST_CASE("counts have maxima the code can hold, so none wraps around") {
+    // 4294967297 = 2^32 + 1 used to become 1 repeat in an int.
+    const std::vector<std::pair<nlohmann::json::json_pointer, std::uint64_t>> too_large{
+        {nlohmann::json::json_pointer("/ebl/check_objects"), 1000001},
+        {nlohmann::json::json_pointer("/experiment/repeats"), 4294967297},
+        {nlohmann::json::json_pointer("/data/test_examples"), 1000001},
+        {nlohmann::json::json_pointer("/domain_theory/strong_examples"), 1000001},
+        {nlohmann::json::json_pointer("/domain_theory/weak_examples"), 1000001},
+        {nlohmann::json::json_pointer("/experiment/n_values/0"), 1000001},
+    };
+    for (const auto& [pointer, value] : too_large) {
+        INFO(pointer.to_string());
+        auto j = test::small_config();
+        j[pointer] = value;
+        CHECK_THROWS_WITH(test::parse(j), Contains(pointer.to_string()));
+        j[pointer] = 1;
+        CHECK_NOTHROW(test::parse(j));
+    }
+}

@@ -137,3 +137,15 @@ TEST_CASE("cup: a rule file that is a directory, a FIFO or /dev/zero is refused"
     check_refused(dir, ebl(dir, "fifo.rules"), "fifo.rules: ", "not a regular file (a FIFO)", before);
     check_refused(dir, ebl(dir, "/dev/zero"), "/dev/zero: ", "not a regular file (a character device)", before);
 }
+
+TEST_CASE("cup: a count too large for the config is refused with its JSON path, not run for days") {
+    ScratchDir dir("cup-count");
+    auto config = nlohmann::json::parse(read_file(source_dir() / "examples/cup/cup-quick.json"));
+    config["ebl"]["check_objects"] = 4294967297;  // 2^32 + 1
+    config["ebl"]["faulty_rules"] = nlohmann::json::array();
+    config["ebl"]["rules"] = (source_dir() / "examples/cup/cup.rules").string();
+    write_file(dir / "cup.json", config.dump(2));
+    const auto before = snapshot(dir.path);
+    check_refused(dir, run(cup_program(), {"ebl", "--config", "cup.json"}, dir.path, kSeconds), "cup.json: ",
+                  "at /ebl/check_objects", before);
+}
