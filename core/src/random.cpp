@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 namespace ebnn {
 namespace {
@@ -31,6 +32,13 @@ Rng::Rng(std::uint64_t seed) {
     for (auto& word : s_) word = splitmix64(seed);
 }
 
+Rng Rng::from_state(const State& state) {
+    if (state == State{}) throw std::invalid_argument("Rng::from_state: the all-zero state is not a valid state");
+    Rng rng;
+    rng.s_ = state;
+    return rng;
+}
+
 std::uint64_t Rng::next() {
     const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
     const std::uint64_t t = s_[1] << 17;
@@ -54,6 +62,9 @@ double Rng::normal() {
 }
 
 std::uint64_t Rng::below(std::uint64_t n) {
+    // An empty range has no value to return (and (0 - n) % n would divide
+    // by zero: SIGFPE): the caller's bug, reported as such.
+    if (n == 0) throw std::invalid_argument("Rng::below(0): no value in an empty range");
     // Lemire's rejection: unbiased for every n.
     const std::uint64_t threshold = (0 - n) % n;
     for (;;) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <numeric>
 #include <set>
+#include <stdexcept>
 #include <vector>
 
 #include "ebnn/random.hpp"
@@ -56,4 +57,18 @@ TEST_CASE("shuffle is a seeded permutation") {
     CHECK(!std::is_sorted(v.begin(), v.end()));
     std::sort(v.begin(), v.end());
     for (int i = 0; i < 50; ++i) CHECK(v[static_cast<std::size_t>(i)] == i);
+}
+
+TEST_CASE("below(0) throws instead of dividing by zero") {
+    ebnn::Rng rng(5);
+    CHECK_THROWS_AS(rng.below(0), std::invalid_argument);
+    CHECK(rng.below(1) == 0);  // still usable
+}
+
+TEST_CASE("a generator resumed from its state continues the same sequence") {
+    ebnn::Rng a(77);
+    for (int i = 0; i < 5; ++i) a.next();
+    ebnn::Rng b = ebnn::Rng::from_state(a.state());
+    for (int i = 0; i < 8; ++i) CHECK(a.next() == b.next());
+    CHECK_THROWS_AS(ebnn::Rng::from_state({0, 0, 0, 0}), std::invalid_argument);
 }

@@ -2,8 +2,10 @@
 // gradient where clamped.
 #include <catch2/catch.hpp>
 
+#include <limits>
 #include <memory>
 
+#include "ebnn/error.hpp"
 #include "ebnn/rl/exploration.hpp"
 #include "ebnn/rl/q_function.hpp"
 #include "test_models.hpp"
@@ -56,4 +58,38 @@ TEST_CASE("exploration: epsilon decays per episode, greedy ties are broken at ra
     int ones = 0;
     for (int i = 0; i < 200; ++i) ones += boltzmann.choose(q) == 1;
     CHECK(ones > 195);
+}
+
+TEST_CASE("a NaN or infinite Q value is a NumericalError naming the source, the action and the state") {
+    using Catch::Matchers::Contains;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    auto fine = std::make_shared<test::SineLayer>(Matrix::Ones(1, 2), Vector::Zero(1));
+    auto broken = std::make_shared<test::SineLayer>(Matrix::Ones(1, 2), Vector::Constant(1, nan));
+    auto q = rl::QFunction::fixed({fine, broken});
+    Matrix S = Matrix::Constant(2, 3, 0.25), values(2, 3);
+    try {
+        q.values(S, values);
+        FAIL("NaN accepted");
+    } catch (const ebnn::NumericalError& e) {
+        CHECK_THAT(e.what(), Contains("the Q approximator") && Contains("nan") && Contains("action 1") &&
+                                 Contains("[0.25, 0.25]"));
+    }
+    // Trainable Q functions name the plugin they were given.
+    std::vector<std::shared_ptr<Approximator>> none;
+    CHECK_THROWS_AS(rl::QFunction(none, 1.0, "plugin 'x'"), ebnn::DimensionError);
+
+    // The action choice refuses non-finite values too (greedy, epsilon-greedy, Boltzmann).
+    for (const auto policy : {rl::ExplorationSettings::Policy::greedy, rl::ExplorationSettings::Policy::epsilon_greedy,
+                              rl::ExplorationSettings::Policy::boltzmann}) {
+        rl::ExplorationSettings s;
+        s.policy = policy;
+        rl::Exploration exploration(s, 3);
+        Vector v(3);
+        v << 1.0, nan, 2.0;
+        CHECK_THROWS_WITH(exploration.choose(v), Contains("action 1") && Contains("nan"));
+        v << 1.0, 2.0, std::numeric_limits<double>::infinity();
+        CHECK_THROWS_AS(exploration.choose(v), ebnn::NumericalError);
+        v << nan, nan, nan;  // before: ties == 0 -> Rng::below(0) -> SIGFPE
+        CHECK_THROWS_AS(exploration.choose(v), ebnn::NumericalError);
+    }
 }

@@ -61,6 +61,12 @@ int Exploration::greedy_random_tie(ConstVectorRef q) {
 }
 
 int Exploration::choose(ConstVectorRef q) {
+    // A NaN ties with nothing (greedy would have no action to pick) and turns
+    // every Boltzmann weight into NaN: refuse it rather than pick at random.
+    if (q.size() == 0) throw DimensionError("exploration: no actions to choose from");
+    for (Index a = 0; a < q.size(); ++a)
+        if (!std::isfinite(q[a]))
+            throw NumericalError(fmt::format("exploration: the Q value of action {} is {}", a, q[a]));
     const auto n = static_cast<std::uint64_t>(q.size());
     switch (settings_.policy) {
         case ExplorationSettings::Policy::epsilon_greedy:

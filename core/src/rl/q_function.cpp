@@ -1,7 +1,10 @@
 #include "ebnn/rl/q_function.hpp"
 
 #include <cmath>
+#include <sstream>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "ebnn/error.hpp"
 
@@ -23,8 +26,9 @@ void check_models(const std::vector<std::shared_ptr<const DifferentiableModel>>&
 
 }  // namespace
 
-QFunction::QFunction(std::vector<std::shared_ptr<Approximator>> approximators, double value_scale)
-    : trainable_(std::move(approximators)), value_scale_(value_scale) {
+QFunction::QFunction(std::vector<std::shared_ptr<Approximator>> approximators, double value_scale,
+                     std::string source)
+    : trainable_(std::move(approximators)), source_(std::move(source)), value_scale_(value_scale) {
     if (!(value_scale > 0.0)) throw ConfigError("q_scale must be positive");
     models_.assign(trainable_.begin(), trainable_.end());
     check_models(models_);
@@ -61,8 +65,21 @@ void QFunction::values(ConstMatrixRef S, MatrixRef Q) const {
             continue;
         }
         models_[static_cast<std::size_t>(a)]->predict_batch(S, row);
+        // A NaN would pass the clamp below and reach the action choice (and
+        // the TD targets) as a value no comparison can rank.
+        if (!row.allFinite()) throw_not_finite(a, S, row);
         Q.row(a) = (value_scale_ * row).cwiseMax(lo_).cwiseMin(hi_);
     }
+}
+
+void QFunction::throw_not_finite(int action, ConstMatrixRef S, const Eigen::Ref<const Matrix>& row) const {
+    Index j = 0;
+    while (j + 1 < row.cols() && std::isfinite(row(0, j))) ++j;
+    const Eigen::IOFormat flat(Eigen::StreamPrecision, Eigen::DontAlignCols, ", ", ", ", "", "", "[", "]");
+    std::ostringstream state;
+    state << S.col(j).transpose().format(flat);
+    throw NumericalError(fmt::format("{} predicted Q = {} for action {} at the state {}", source_, row(0, j),
+                                     action, state.str()));
 }
 
 void QFunction::set_bounds(double lo, double hi) {

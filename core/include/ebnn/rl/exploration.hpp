@@ -31,7 +31,8 @@ public:
     /// Set the episode index the decays refer to.
     void begin_episode(int episode);
     /// Pick an action given Q(s, .) = q (size action_count). Greedy choices
-    /// break exact ties at random (Q starts out 0 everywhere).
+    /// break exact ties at random (Q starts out 0 everywhere). A NaN or
+    /// infinite value is a NumericalError naming the action.
     int choose(ConstVectorRef q);
 
 private:

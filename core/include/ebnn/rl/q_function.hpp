@@ -7,6 +7,7 @@
 // class returns is in reward units.
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "ebnn/approximator.hpp"
@@ -15,8 +16,10 @@ namespace ebnn::rl {
 
 class QFunction {
 public:
-    /// Trainable: one approximator per action.
-    QFunction(std::vector<std::shared_ptr<Approximator>> approximators, double value_scale);
+    /// Trainable: one approximator per action. `source` names them in errors,
+    /// e.g. "plugin 'mlp'".
+    QFunction(std::vector<std::shared_ptr<Approximator>> approximators, double value_scale,
+              std::string source = "the Q approximator");
     /// Fixed: Q_a(s) = value_scale * models[a](s), already "fitted" (tests, tools).
     static QFunction fixed(std::vector<std::shared_ptr<const DifferentiableModel>> models,
                            double value_scale = 1.0);
@@ -34,7 +37,8 @@ public:
     /// feeding runaway values back into the targets. Default: no bounds.
     void set_bounds(double lo, double hi);
 
-    /// Q (action_count x n) for the states S (obs_dim x n).
+    /// Q (action_count x n) for the states S (obs_dim x n). A NaN or infinite
+    /// prediction is a NumericalError naming the source, the action and the state.
     void values(ConstMatrixRef S, MatrixRef Q) const;
     /// out = d Q(s, a) / d s (zero before the first fit and where clamped).
     void gradient(int action, ConstVectorRef s, VectorRef out) const;
@@ -44,10 +48,12 @@ public:
 
 private:
     QFunction() = default;
+    [[noreturn]] void throw_not_finite(int action, ConstMatrixRef S, const Eigen::Ref<const Matrix>& row) const;
     std::vector<std::shared_ptr<const DifferentiableModel>> models_;
     std::vector<std::shared_ptr<Approximator>> trainable_;
     std::vector<bool> fitted_;
     Index obs_dim_ = 0;
+    std::string source_ = "the Q approximator";
     double value_scale_ = 1.0;
     double lo_ = -std::numeric_limits<double>::infinity();
     double hi_ = std::numeric_limits<double>::infinity();
