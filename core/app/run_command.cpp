@@ -32,7 +32,10 @@ const CommandRegistration registration{"run", [](CLI::App& app, const GlobalOpti
     cmd->add_option("--out", args->out, "Run folder to write (default: runs/<experiment name>)")->type_name("DIR");
     cmd->add_option("--threads", args->threads, "Runs in parallel (default: the config's 'threads')")
         ->check(CLI::Range(1, 256));
-    cmd->add_option("--seeds", args->seeds, "Run seeds, replacing the config's 'seeds'")->delimiter(',');
+    // Checked as text: CLI11 reads a uint64 with strtoull, which takes "-1" as 2^64 - 1.
+    cmd->add_option("--seeds", args->seeds, "Run seeds, replacing the config's 'seeds'")
+        ->delimiter(',')
+        ->check(CLI::Validator(experiment::seed_text_error, "SEED", "seed"));
     cmd->add_flag("--quiet,-q", args->quiet, "No per-episode progress; only the final summary");
     cmd->add_flag("--check", args->check, "Only validate the config (and its plugins) and print it resolved");
     return std::function<int()>([args, &global] {

@@ -33,7 +33,8 @@ const CommandRegistration registration{"train-domain-theory", [](CLI::App& app, 
         ->required()
         ->type_name("DIR");
     cmd->add_option("--seed", args->seed,
-                    "Run seed; the domain theory uses its 'domain_theory' stream, as `ebnn run` does (default 1)");
+                    "Run seed; the domain theory uses its 'domain_theory' stream, as `ebnn run` does (default 1)")
+        ->check(CLI::Validator(experiment::seed_text_error, "SEED", "seed"));
     cmd->add_option("--variant", args->variant, "Variant whose domain_theory block to use (default: the first)");
     return std::function<int()>([args, &global] {
         PluginRegistry registry(global.plugin_path);

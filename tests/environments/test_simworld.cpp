@@ -222,6 +222,7 @@ TEST_CASE("simworld: bad parameters are refused with ConfigError naming the JSON
     auto refused = [](const json& p, const std::string& path) { ebnn::test::check_refused(make, p, path); };
     refused({{"step_length", -1.0}}, "/step_length");
     refused({{"max_steps", 0}}, "/max_steps");
+    refused({{"max_steps", 4294967297LL}}, "/max_steps");  // 2^32 + 1 would wrap to 1 as an int
     refused({{"turn_angles_deg", json::array()}}, "/turn_angles_deg");
     refused({{"goal", {{"radius", "big"}}}}, "/goal/radius");
     refused({{"goal", {{"center", {20, 20}}}}}, "/goal");

@@ -239,6 +239,8 @@ TEST_CASE("xavier: bad parameters are refused with ConfigError naming the JSON p
     refused({{"sonar", {{"corruption_probability", 1.5}}}}, "/sonar/corruption_probability");
     refused({{"start_region", {{"x", {7.0, 7.0}}, {"y", {3.0, 3.0}}}}}, "/start_region");  // on the marker
     refused({{"laser_field", 30}}, "laser_field");
+    refused({{"max_steps", 4294967297LL}}, "/max_steps");  // 2^32 + 1 would wrap to 1 as an int
+    refused({{"laser", {{"rays_per_value", 1000000000000LL}}}}, "/laser/rays_per_value");
 }
 
 TEST_CASE("xavier: defaults make a random policy fail and camera servoing succeed in a few actions") {

@@ -153,3 +153,100 @@ TEST_CASE("induction variants need no domain theory, so a bad one does not matte
     PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
     CHECK_NOTHROW(experiment::load_experiment(test::write_json(dir / "exp.json", config), registry));
 }
+
+TEST_CASE("q_bounds with lo >= hi is refused at parse time, naming the block it came from") {
+    json config = valid_config();
+    config["variants"] = {{{"name", "a"}}, {{"name", "b"}, {"learner", {{"q_bounds", {100, -100}}}}}};
+    CHECK_THAT(error_of<ConfigError>(config),
+               Catch::Contains("exp.json: /variants/1/learner/q_bounds") && Catch::Contains("lo < hi"));
+    // From the base, although variant b overrides another learner setting.
+    config["learner"]["q_bounds"] = {1, 1};
+    config["variants"][1]["learner"] = {{"gamma", 0.5}};
+    CHECK_THAT(error_of<ConfigError>(config), Catch::Contains("exp.json: /learner/q_bounds"));
+}
+
+TEST_CASE("variant names that give one results file name are refused, naming both") {
+    json config = valid_config();
+    config["variants"] = {{{"name", "A b"}}, {{"name", "x"}}, {{"name", "a-B"}}};
+    const auto message = error_of<ConfigError>(config);
+    CHECK_THAT(message, Catch::Contains("exp.json: /variants/2/name") && Catch::Contains("'a-B'") &&
+                            Catch::Contains("'A b'") && Catch::Contains("/variants/0/name") &&
+                            Catch::Contains("runs/a-b-seed"));
+    config["variants"] = {{{"name", "a"}}, {{"name", "a"}}};
+    CHECK_THAT(error_of<ConfigError>(config),
+               Catch::Contains("exp.json: /variants/1/name") && Catch::Contains("used twice"));
+}
+
+TEST_CASE("counts beyond what the code holds are refused, not wrapped") {
+    auto refused = [](const std::string& pointer, const json& value) {
+        json config = valid_config();
+        config[json::json_pointer(pointer)] = value;
+        INFO(pointer << " = " << value.dump());
+        CHECK_THAT(error_of<ConfigError>(config), Catch::Contains("exp.json") && Catch::Contains(pointer));
+    };
+    refused("/learner/episodes", 4294967297LL);  // int: 1
+    refused("/learner/episodes", 1000000000000LL);
+    refused("/learner/max_steps", 4294967297LL);
+    refused("/evaluation/test_starts", 3000000000LL);
+    refused("/domain_theory/walk_length", 4294967297LL);
+    refused("/domain_theory/examples_per_action", 4294967297LL);
+    refused("/threads", 4294967297LL);
+    refused("/seeds/0", -1);
+    refused("/seeds/0", 18446744073709551615ULL);
+}
+
+TEST_CASE("checked_count converts whole numbers that fit and names the context otherwise") {
+    using experiment::checked_count;
+    CHECK(checked_count<int>(json(0), "c") == 0);
+    CHECK(checked_count<int>(json(2147483647), "c") == 2147483647);
+    CHECK(checked_count<std::uint64_t>(json(18446744073709551615ULL), "c") == 18446744073709551615ULL);
+    CHECK_THROWS_WITH(checked_count<int>(json(4294967297LL), "exp.json: /learner/episodes"),
+                      "exp.json: /learner/episodes: 4294967297 is not a whole number from 0 to 2147483647");
+    CHECK_THROWS_AS(checked_count<int>(json(-1), "c"), ConfigError);
+    CHECK_THROWS_AS(checked_count<std::uint64_t>(json(-1), "c"), ConfigError);
+    CHECK_THROWS_AS(checked_count<std::int64_t>(json(9223372036854775808ULL), "c"), ConfigError);
+    CHECK_THROWS_AS(checked_count<int>(json(2.5), "c"), ConfigError);
+    CHECK_THROWS_AS(checked_count<int>(json("3"), "c"), ConfigError);
+}
+
+TEST_CASE("a seed on the command line is decimal digits that fit, nothing else") {
+    using experiment::seed_text_error;
+    for (const char* good : {"0", "1", "42", "9223372036854775807"}) CHECK(seed_text_error(good).empty());
+    for (const char* bad : {"", "-1", "+1", " 1", "1 ", "0x10", "1.5", "1e3", "9223372036854775808",
+                            "18446744073709551616", "seed"}) {
+        INFO("'" << bad << "'");
+        CHECK_THAT(seed_text_error(bad), Catch::Contains("is not a seed"));
+    }
+}
+
+// The real plugins (simworld, nearest): their factories refuse what no
+// schema states, and parsing builds every object a run builds, so these are
+// refused before any training, with the block's JSON path.
+TEST_CASE("what only a plugin's factory refuses is refused at parse time, naming the block") {
+    const json base = {{"environment", {{"plugin", "simworld"}}},
+                       {"domain_theory", {{"plugin", "nearest"}}},
+                       {"q_function", {{"plugin", "nearest"}}},
+                       {"seeds", {1}}};
+    const json bad_scale = {{"input_scale", {1, 2}}};  // simworld has 4 observations
+    auto refused = [](const json& config, const std::string& path) {
+        test::TempDir dir;
+        PluginRegistry registry;
+        INFO(config.dump());
+        try {
+            experiment::load_experiment(test::write_json(dir / "exp.json", config), registry);
+            FAIL("accepted");
+        } catch (const Error& e) {
+            CHECK_THAT(e.what(), Catch::Contains("exp.json: " + path) && Catch::Contains("input_scale"));
+        }
+    };
+    json config = base;
+    config["variants"] = {{{"name", "a"}}, {{"name", "b"}, {"q_function", {{"params", bad_scale}}}}};
+    refused(config, "/variants/1/q_function/params");
+    config = base;
+    config["domain_theory"]["params"] = bad_scale;
+    refused(config, "/domain_theory/params");
+    config["arbitration"] = {{"policy", "induction"}};  // no domain theory: nothing to refuse
+    test::TempDir dir;
+    PluginRegistry registry;
+    CHECK_NOTHROW(experiment::load_experiment(test::write_json(dir / "exp.json", config), registry));
+}

@@ -40,20 +40,6 @@ json arbitration_block(const json& a) {
     return out;
 }
 
-rl::LearnerSettings learner_settings(const json& l) {
-    rl::LearnerSettings s;
-    s.td.gamma = l.at("gamma").get<double>();
-    s.td.lambda = l.at("lambda").get<double>();
-    s.slope_clip = l.at("slope_clip").get<double>();
-    s.max_steps = l.at("max_steps").get<int>();
-    s.delta_mode = l.at("delta") == "chain" ? rl::DeltaMode::chain : rl::DeltaMode::step;
-    s.success_reward = l.at("success_reward").get<double>();
-    s.q_min = l.at("q_bounds").at(0).get<double>();
-    s.q_max = l.at("q_bounds").at(1).get<double>();
-    s.exploration = rl::ExplorationSettings::from_json(l.at("exploration"));
-    return s;
-}
-
 double mean_of(const std::vector<EpisodeRecord>& e, std::size_t from, double EpisodeRecord::*field) {
     if (from >= e.size()) return 0.0;
     double sum = 0.0;
@@ -194,17 +180,11 @@ RunResult run_single(const ExperimentConfig& config, const Variant& variant, std
     const Index n = env->observation_dim();
     const int A = env->action_count();
 
-    const auto init_seed = derive_seed(seed, "init");
     std::vector<std::shared_ptr<Approximator>> q_models;
-    for (int a = 0; a < A; ++a) {
-        ApproximatorSpec spec;
-        spec.input_dim = n;
-        spec.output_dim = 1;
-        spec.params = c["q_function"]["params"];
-        spec.seed = derive_seed(init_seed, fmt::format("q/{}", a));
-        q_models.push_back(registry.create_approximator(c["q_function"]["plugin"].get<std::string>(), spec,
+    for (int a = 0; a < A; ++a)
+        q_models.push_back(registry.create_approximator(c["q_function"]["plugin"].get<std::string>(),
+                                                        q_function_spec(variant, n, a, seed),
                                                         at + variant.origin.at("q_function") + "/params"));
-    }
     rl::QFunction q(std::move(q_models), c["learner"]["q_scale"].get<double>());
 
     std::shared_ptr<const rl::ActionModels> models;
@@ -223,16 +203,16 @@ RunResult run_single(const ExperimentConfig& config, const Variant& variant, std
     }
     const auto arbitration = make_arbitration(arbitration_block(c["arbitration"]),
                                               at + variant.origin.at("arbitration"));
-    const auto settings = learner_settings(c["learner"]);
+    const RunSettings run = run_settings(variant, config.label);
+    const rl::LearnerSettings& settings = run.learner;
     rl::Learner learner(*env, std::move(q), models, *arbitration, settings, derive_seed(seed, "exploration"));
 
     std::vector<std::uint64_t> test_starts;
     Rng test_rng(derive_seed(seed, "test_starts"));
-    for (int i = 0; i < c["evaluation"]["test_starts"].get<int>(); ++i) test_starts.push_back(test_rng.next());
+    for (int i = 0; i < run.test_starts; ++i) test_starts.push_back(test_rng.next());
     Rng env_rng(derive_seed(seed, "env"));
 
-    const int episodes = c["learner"]["episodes"].get<int>();
-    for (int e = 1; e <= episodes; ++e) {
+    for (int e = 1; e <= run.episodes; ++e) {
         const auto t0 = Clock::now();
         const auto outcome = learner.explore(env_rng.next());
         const auto stats = learner.replay();
@@ -333,7 +313,7 @@ ExperimentResult run_experiment(const ExperimentConfig& config, PluginRegistry& 
         for (std::size_t i; !failed && (i = next++) < jobs.size();) {
             try {
                 const auto& job = jobs[i];
-                const int episodes = job.variant->config["learner"]["episodes"].get<int>();
+                const int episodes = run_settings(*job.variant, config.label).episodes;
                 results[i] = run_single(config, *job.variant, job.seed, registry, cache,
                                         [&](const RunResult& r, const EpisodeRecord& rec) {
                                             if (!options.progress) return;
