@@ -199,10 +199,7 @@ ExperimentConfig parse_experiment(const json& document, const std::string& label
 
         // Test worlds: checked (params and dimensions) before anything is trained.
         auto& conditions = merged["evaluation"]["conditions"];
-        const bool own_conditions = v.contains("evaluation") && v["evaluation"].contains("conditions");
-        const std::string cond_origin =
-            (own_conditions ? "/variants/" + std::to_string(i) + "/evaluation" : std::string("/evaluation")) +
-            "/conditions/";
+        const std::string cond_origin = variant.origin_of("evaluation", "conditions") + "/";
         for (std::size_t k = 0; k < conditions.size(); ++k) {
             const std::string cat = at + cond_origin + std::to_string(k);
             const auto cname = conditions[k]["name"].get<std::string>();

@@ -240,7 +240,7 @@ RunResult run_single(const ExperimentConfig& config, const Variant& variant, std
         for (std::size_t k = 0; k < conditions.size(); ++k) {
             const auto test_env = registry.create_environment(
                 env_plugin, conditions[k]["params"],
-                at + variant.origin.at("evaluation") + "/conditions/" + std::to_string(k) + "/params");
+                at + variant.origin_of("evaluation", "conditions") + "/" + std::to_string(k) + "/params");
             const auto eval = rl::evaluate_greedy(*test_env, learner.q(), test_starts, settings.max_steps,
                                                   settings.success_reward);
             result.conditions.push_back(
