@@ -81,7 +81,10 @@ int main(int argc, char** argv) {
     using namespace ebnn::app;
     CLI::App app{"ebnn - explanation-based neural network learning"};
     app.require_subcommand(1);
-    app.footer(kExitCodesHelp);  // (before the subcommands are added: they inherit it)
+    // Set before the subcommands are added, which inherit them: the footer,
+    // and global options (--plugin-path) accepted after the subcommand too.
+    app.footer(kExitCodesHelp);
+    app.fallthrough();
     app.set_version_flag("--version", fmt::format("ebnn {} (plugin API {})", ebnn::kVersion,
                                                   ebnn::kPluginApiVersion));
     GlobalOptions global;

@@ -89,20 +89,25 @@ std::string format_bytes(std::uintmax_t bytes) {
     return std::to_string(bytes) + " bytes";
 }
 
+void require_regular_file(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) throw Error(path.string() + ": cannot open: " + std::strerror(errno));
+    require_regular(path, st, max_bytes);
+}
+
 std::string read_file(const std::filesystem::path& path, std::uintmax_t max_bytes) {
     auto fail = [&](const char* what) {
         throw Error(path.string() + ": " + what + ": " + std::strerror(errno));
     };
     // stat first, so that a FIFO or a device is never opened at all (opening
     // a FIFO blocks until a writer appears; a device may act on open) ...
-    struct stat st {};
-    if (::stat(path.c_str(), &st) != 0) fail("cannot open");
-    require_regular(path, st, max_bytes);
+    require_regular_file(path, max_bytes);
     // ... and again on what was opened (without blocking), in case the path
     // was replaced in between.
     const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
     if (fd < 0) fail("cannot open");
     const FdCloser closer{fd};
+    struct stat st {};
     if (::fstat(fd, &st) != 0) fail("cannot read");
     require_regular(path, st, max_bytes);
 

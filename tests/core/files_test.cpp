@@ -51,6 +51,9 @@ TEST_CASE("only regular files are read: a FIFO, a device or a folder is refused 
     CHECK_THROWS_WITH(ebnn::read_file(dir / "missing.json"),
                       Contains("missing.json: cannot open: No such file or directory"));
     CHECK_THROWS_AS(ebnn::read_file(fifo), ebnn::Error);
+    CHECK_THROWS_WITH(ebnn::require_regular_file(fifo), Contains("config.json: not a regular file (a FIFO)"));
+    ebnn::write_file_atomically(dir / "plain", "x");
+    CHECK_NOTHROW(ebnn::require_regular_file(dir / "plain"));
 }
 
 TEST_CASE("a file larger than the limit is refused before it is read") {

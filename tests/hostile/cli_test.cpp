@@ -143,6 +143,10 @@ TEST_CASE("command-line errors exit 2 with 'ebnn: error:' and a hint to --help",
     expect_user_error(dir, {"run", "exp.json", "--threads", "0"}, "--threads");
     expect_user_error(dir, {"run", std::string(300, 'c') + ".json"}, "cccc");
     expect_user_error(dir, {"check-plugin"}, "plugin");
+    // A global option after the subcommand is the global option, not an error.
+    const auto after = run(ebnn_program(), {"plugins", "--plugin-path", dir.path.string()}, dir.path);
+    INFO(after.err);
+    CHECK(after.exit_code == 0);
 }
 
 TEST_CASE("--help documents the exit codes; --help and --version exit 0", "[cli]") {

@@ -23,6 +23,11 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 /// "x.json: not a regular file (a FIFO)".
 std::string read_file(const std::filesystem::path& path, std::uintmax_t max_bytes = kMaxReadFileBytes);
 
+/// Throws Error, as read_file does, unless `path` is a regular file of at
+/// most `max_bytes`; for code that hands the path to a library that would
+/// open it blocking (dlopen of a FIFO never returns).
+void require_regular_file(const std::filesystem::path& path, std::uintmax_t max_bytes = kMaxReadFileBytes);
+
 /// "64 MiB", "1 GiB", "1000 bytes": a byte count for messages.
 std::string format_bytes(std::uintmax_t bytes);
 
