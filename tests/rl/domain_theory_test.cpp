@@ -42,6 +42,24 @@ void edit_manifest(const std::filesystem::path& dir, const std::function<void(nl
     test::write_json(dir / "manifest.json", manifest);
 }
 
+/// A toy domain theory saved in good/, with its manifest's text, to edit
+/// and restore.
+struct SavedToy {
+    test::TempDir dir;
+    PluginRegistry registry{{EBNN_TEST_PLUGIN_DIR}};
+    std::filesystem::path good = dir / "good";
+    std::string saved;
+    SavedToy() {
+        experiment::train_domain_theory(toy_settings(), registry, good);
+        saved = read_file(good / "manifest.json");
+    }
+    /// The saved manifest with `pointer` set to `value`.
+    void manifest_with(const std::string& pointer, const nlohmann::json& value) const {
+        write_file_atomically(good / "manifest.json", saved);
+        edit_manifest(good, [&](auto& m) { m[nlohmann::json::json_pointer(pointer)] = value; });
+    }
+};
+
 }  // namespace
 
 TEST_CASE("random transitions fill every action's quota with consistent targets") {
@@ -151,11 +169,7 @@ TEST_CASE("temporary files of a killed cache write are deleted by the next write
 }
 
 TEST_CASE("a manifest field of the wrong type is a ModelFileError naming the manifest and the key") {
-    test::TempDir dir;
-    PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
-    const auto good = dir / "good";
-    experiment::train_domain_theory(toy_settings(), registry, good);
-    const std::string saved = read_file(good / "manifest.json");
+    SavedToy t;
     const std::vector<std::pair<std::string, nlohmann::json>> cases = {
         {"/observation_dim", "1"},        {"/observation_dim", 1000000000000LL},
         {"/action_count", 2.5},           {"/action_count", "2"},
@@ -168,35 +182,29 @@ TEST_CASE("a manifest field of the wrong type is a ModelFileError naming the man
         {"/models", {"action-0.ebnnmodel"}}};
     for (const auto& [pointer, value] : cases) {
         INFO(pointer << " = " << value.dump());
-        write_file_atomically(good / "manifest.json", saved);
-        edit_manifest(good, [&](auto& m) { m[nlohmann::json::json_pointer(pointer)] = value; });
-        const auto load = [&] { experiment::load_domain_theory(good, registry, toy_fits, "exp.json: /dt/path"); };
+        t.manifest_with(pointer, value);
+        const auto load = [&] { experiment::load_domain_theory(t.good, t.registry, toy_fits, "exp.json: /dt/path"); };
         CHECK_THROWS_AS(load(), ModelFileError);
         CHECK_THROWS_WITH(load(), Catch::Contains("exp.json: /dt/path") && Catch::Contains("manifest.json") &&
                                       Catch::Contains(pointer.substr(0, pointer.find('/', 1))) &&
                                       !Catch::Contains("json.exception"));
     }
-    write_file_atomically(good / "manifest.json", saved);
-    edit_manifest(good, [](auto& m) { m.erase("payoff_scale"); });
-    CHECK_THROWS_WITH(experiment::load_domain_theory(good, registry, toy_fits, "t"),
+    write_file_atomically(t.good / "manifest.json", t.saved);
+    edit_manifest(t.good, [](auto& m) { m.erase("payoff_scale"); });
+    CHECK_THROWS_WITH(experiment::load_domain_theory(t.good, t.registry, toy_fits, "t"),
                       Catch::Contains("/payoff_scale: missing"));
-    write_file_atomically(good / "manifest.json", saved);
-    edit_manifest(good, [](auto& m) { m["format"] = "1"; });
-    CHECK_THROWS_AS(experiment::load_domain_theory(good, registry, toy_fits, "t"), ModelFileError);
+    t.manifest_with("/format", "1");
+    CHECK_THROWS_AS(experiment::load_domain_theory(t.good, t.registry, toy_fits, "t"), ModelFileError);
 }
 
 TEST_CASE("a manifest names plugins by bare names and model files inside its folder only") {
-    test::TempDir dir;
-    PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
-    const auto good = dir / "good";
-    experiment::train_domain_theory(toy_settings(), registry, good);
-    const std::string saved = read_file(good / "manifest.json");
+    SavedToy t;
     // A valid model file outside the folder: it must not be used.
-    std::filesystem::copy_file(good / "action-0.ebnnmodel", dir / "outside.ebnnmodel");
+    std::filesystem::copy_file(t.good / "action-0.ebnnmodel", t.dir / "outside.ebnnmodel");
     const std::string library = (std::filesystem::path(EBNN_TEST_PLUGIN_DIR) / "ebnn-toy-linear.so").string();
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"/models/0", "../outside.ebnnmodel"},
-        {"/models/0", (dir / "outside.ebnnmodel").string()},
+        {"/models/0", (t.dir / "outside.ebnnmodel").string()},
         {"/models/0", "sub/action-0.ebnnmodel"},
         {"/models/0", ".."},
         {"/models/0", ""},
@@ -204,25 +212,22 @@ TEST_CASE("a manifest names plugins by bare names and model files inside its fol
         {"/approximator/plugin", "ebnn-toy-linear.so"}};
     for (const auto& [pointer, value] : cases) {
         INFO(pointer << " = " << value);
-        write_file_atomically(good / "manifest.json", saved);
-        edit_manifest(good, [&](auto& m) { m[nlohmann::json::json_pointer(pointer)] = value; });
-        const auto read = [&] { experiment::read_domain_theory_manifest(good, toy_fits, "exp.json: /dt/path"); };
+        t.manifest_with(pointer, value);
+        const auto read = [&] { experiment::read_domain_theory_manifest(t.good, toy_fits, "exp.json: /dt/path"); };
         CHECK_THROWS_AS(read(), ModelFileError);
         CHECK_THROWS_WITH(read(), Catch::Contains("manifest.json: " + pointer));
     }
     // A plain name that is a symbolic link out of the folder.
-    write_file_atomically(good / "manifest.json", saved);
-    std::filesystem::create_symlink(dir / "outside.ebnnmodel", good / "link.ebnnmodel");
-    edit_manifest(good, [](auto& m) { m["models"][0] = "link.ebnnmodel"; });
-    CHECK_THROWS_WITH(experiment::load_domain_theory(good, registry, toy_fits, "t"),
+    std::filesystem::create_symlink(t.dir / "outside.ebnnmodel", t.good / "link.ebnnmodel");
+    t.manifest_with("/models/0", "link.ebnnmodel");
+    CHECK_THROWS_WITH(experiment::load_domain_theory(t.good, t.registry, toy_fits, "t"),
                       Catch::Contains("link.ebnnmodel") && Catch::Contains("outside the domain theory's folder"));
 }
 
 TEST_CASE("model files are checked against the manifest's dimensions before they are built") {
-    test::TempDir dir;
-    PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
-    const auto good = dir / "good";
-    experiment::train_domain_theory(toy_settings(), registry, good);
+    SavedToy t;
+    const auto& good = t.good;
+    auto& registry = t.registry;
     auto contents = read_model_file_contents(good / "action-1.ebnnmodel");
     contents.header["input_dim"] = 1000000000000LL;
     write_file_atomically(good / "action-1.ebnnmodel", model_file_bytes(contents.header, contents.payload));

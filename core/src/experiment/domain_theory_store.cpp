@@ -317,7 +317,13 @@ json read_domain_theory_manifest(const fs::path& dir, const DomainTheoryExpectat
     const auto plugin = m["approximator"]["plugin"].get<std::string>();
     for (const auto& name : m["models"]) {
         const fs::path model = model_path(dir, name.get<std::string>(), context);
-        if (const auto header = check_model_file(model, {n, n + 1, ""}); header.plugin_name != plugin)
+        LoadedModel header;
+        try {
+            header = check_model_file(model, {n, n + 1, ""});
+        } catch (const ModelFileError& e) {
+            throw ModelFileError(context + ": " + e.what());
+        }
+        if (header.plugin_name != plugin)
             throw ModelFileError(fmt::format("{}: {}: header: \"plugin\" is '{}', the manifest says '{}'", context,
                                              model.string(), header.plugin_name, plugin));
     }
@@ -338,7 +344,12 @@ DomainTheory load_checked(const fs::path& dir, PluginRegistry& registry, const D
     for (const auto& name : dt.manifest["models"]) {
         const fs::path file = model_path(dir, name.get<std::string>(), context);
         const ModelFileExpectation shape{n, n + 1, plugin};
-        auto loaded = load_model_file(file, registry, shape);
+        LoadedModel loaded;
+        try {
+            loaded = load_model_file(file, registry, shape);
+        } catch (const ModelFileError& e) {
+            throw ModelFileError(context + ": " + e.what());
+        }
         if (loaded.model->input_dim() != n || loaded.model->output_dim() != n + 1)
             throw DimensionError(fmt::format("{}: {} maps {} -> {}, the manifest says {} -> {}", context,
                                              file.string(), loaded.model->input_dim(), loaded.model->output_dim(),
