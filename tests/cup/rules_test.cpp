@@ -87,3 +87,12 @@ TEST_CASE("a missing rule file is refused with its name") {
     CHECK_THROWS_WITH(HornTheory::load("/nonexistent/cup.rules", features()),
                       Catch::Matchers::Contains("/nonexistent/cup.rules"));
 }
+
+TEST_CASE("load reads regular files only, refusing one past the size limit before reading it") {
+    RuleLimits limits;
+    limits.max_file_bytes = 100;  // cup.rules is larger
+    CHECK_THROWS_WITH(HornTheory::load(EBNN_CUP_SOURCE_DIR "/cup.rules", features(), limits),
+                      Catch::Matchers::Contains("cup.rules: too large") && Catch::Matchers::Contains("100 bytes"));
+    CHECK_THROWS_WITH(HornTheory::load(EBNN_CUP_SOURCE_DIR, features()),
+                      Catch::Matchers::Contains("not a regular file (a directory)"));
+}

@@ -149,3 +149,23 @@ TEST_CASE("cup: a count too large for the config is refused with its JSON path, 
     check_refused(dir, run(cup_program(), {"ebl", "--config", "cup.json"}, dir.path, kSeconds), "cup.json: ",
                   "at /ebl/check_objects", before);
 }
+
+TEST_CASE("cup: a bad command line and an unwritable results folder exit 2 with 'ebnn-cup: error:'") {
+    ScratchDir dir("cup-cli");
+    const auto unknown = run(cup_program(), {"ebl", "--bogus"}, dir.path, kSeconds);
+    CHECK(unknown.exit_code == 2);  // was CLI11's 109
+    CHECK_THAT(unknown.err, StartsWith("ebnn-cup: error: ") && Contains("--bogus"));
+    const auto none = run(cup_program(), {}, dir.path, kSeconds);
+    CHECK(none.exit_code == 2);  // was 106
+    CHECK_THAT(none.err, StartsWith("ebnn-cup: error: A subcommand is required"));
+
+    // `all` with --output naming a regular file: ebl runs, then writing ebl.txt fails.
+    auto config = nlohmann::json::parse(read_file(source_dir() / "examples/cup/cup-quick.json"));
+    config["ebl"]["rules"] = (source_dir() / "examples/cup/cup.rules").string();
+    config["ebl"]["faulty_rules"] = nlohmann::json::array();
+    write_file(dir / "cup.json", config.dump(2));
+    write_file(dir / "results", "a file, not a folder\n");
+    const auto before = snapshot(dir.path);
+    check_refused(dir, run(cup_program(), {"all", "--config", "cup.json", "--output", "results"}, dir.path, kSeconds),
+                  "", "results", before);
+}

@@ -12,11 +12,26 @@
 #include "ebnn/error.hpp"
 #include "ebnn/files.hpp"
 
+namespace {
+
+// The exit codes, the same contract as the `ebnn` program's (README.md).
+enum ExitCode : int { kExitSuccess = 0, kExitUserError = 2, kExitInternalError = 3 };
+
+constexpr const char* kExitCodesHelp =
+    "Exit codes:\n"
+    "  0  success\n"
+    "  2  a user error: bad command line, config, rule file or output folder\n"
+    "     (\"ebnn-cup: error: <file>[:<line>]: ...\")\n"
+    "  3  an internal error, a bug (\"ebnn-cup: internal error: ...\")";
+
+}  // namespace
+
 int main(int argc, char** argv) {
     using namespace ebnn::cup;
     namespace fs = std::filesystem;
     CLI::App app{"ebnn-cup - the cup example (Thrun 1995, Section 2): symbolic EBL and EBNN side by side"};
     app.require_subcommand(1);
+    app.footer(kExitCodesHelp);
     std::string config_file = EBNN_CUP_SOURCE_DIR "/cup.json";
     std::string output;
     std::string rules;
@@ -31,7 +46,13 @@ int main(int argc, char** argv) {
     add_common(ebnn_cmd, true);
     auto* all = app.add_subcommand("all", "ebl, then ebnn; everything is also written to the results folder");
     add_common(all, true);
-    CLI11_PARSE(app, argc, argv);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
+        std::cerr << "ebnn-cup: error: " << e.what() << "\nRun 'ebnn-cup --help' for usage.\n";
+        return kExitUserError;
+    }
 
     try {
         CupConfig config = load_config(config_file);
@@ -50,10 +71,23 @@ int main(int argc, char** argv) {
         }
     } catch (const ebnn::Error& e) {
         std::cerr << "ebnn-cup: error: " << e.what() << "\n";
-        return 2;
+        return kExitUserError;
+    } catch (const fs::filesystem_error& e) {
+        // A results folder the user chose that cannot be created or written.
+        std::cerr << "ebnn-cup: error: " << e.what() << "\n";
+        return kExitUserError;
     } catch (const std::exception& e) {
         std::cerr << "ebnn-cup: internal error: " << e.what() << "\n";
-        return 3;
+        return kExitInternalError;
+    } catch (...) {
+        std::cerr << "ebnn-cup: internal error: unknown exception\n";
+        return kExitInternalError;
     }
-    return 0;
+    // Output lost to a full disk or a closed pipe is an error, not a success.
+    std::cout.flush();
+    if (!std::cout) {
+        std::cerr << "ebnn-cup: error: cannot write the standard output\n";
+        return kExitUserError;
+    }
+    return kExitSuccess;
 }

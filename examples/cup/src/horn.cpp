@@ -202,7 +202,9 @@ HornTheory HornTheory::parse(std::string_view text, std::string file, const std:
 
 HornTheory HornTheory::load(const std::filesystem::path& path, const std::vector<std::string>& features,
                             const RuleLimits& limits) {
-    return parse(read_file(path), path.string(), features, limits);
+    // read_file refuses what is not a regular file (a FIFO would block, /dev/zero never end)
+    // and a file past the limit before reading it.
+    return parse(read_file(path, limits.max_file_bytes), path.string(), features, limits);
 }
 
 bool HornTheory::is_feature(std::string_view name) const { return features_.find(name) != features_.end(); }
