@@ -100,6 +100,9 @@ TEST_CASE("a config larger than the JSON size limit is refused from its size", "
     write_file(dir / "exp.json", small_config());
     fs::resize_file(dir / "exp.json", (std::uintmax_t{64} << 20) + 1);  // sparse, padded with NULs
     expect_user_error(dir, {"run", "exp.json", "--check"}, "exp.json: too large (67108865 bytes; the limit is 64 MiB)");
+    // Below the limit, the NULs are not taken for the end of the file.
+    write_file(dir / "padded.json", small_config() + std::string(3, '\0') + "garbage");
+    expect_user_error(dir, {"run", "padded.json", "--check"}, "not valid JSON: a NUL byte");
 }
 
 // ---- JSON that nlohmann's parser accepts or reports badly ------------------
