@@ -35,10 +35,23 @@ if(EBNN_SANITIZE)
     # __asan_*/__tsan_* references undefined, and plugins are linked with
     # --no-undefined (GCC links its shared runtime everywhere by default).
     list(APPEND ebnn_sanitize_flags -shared-libsan)
-    execute_process(COMMAND "${CMAKE_CXX_COMPILER}" -print-runtime-dir
-                    OUTPUT_VARIABLE ebnn_sanitizer_runtime_dir OUTPUT_STRIP_TRAILING_WHITESPACE)
-    # Clang's runtime is not on the loader's default path.
-    add_link_options("-Wl,-rpath,${ebnn_sanitizer_runtime_dir}")
+    if("address" IN_LIST ebnn_sanitizers)
+      set(ebnn_runtime_name asan)  # ASan's runtime includes UBSan's
+    elseif("thread" IN_LIST ebnn_sanitizers)
+      set(ebnn_runtime_name tsan)
+    else()
+      set(ebnn_runtime_name ubsan_standalone)
+    endif()
+    execute_process(COMMAND "${CMAKE_CXX_COMPILER}" -print-file-name=libclang_rt.${ebnn_runtime_name}-${CMAKE_SYSTEM_PROCESSOR}.so
+                    OUTPUT_VARIABLE ebnn_sanitizer_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    if(NOT EXISTS "${ebnn_sanitizer_runtime}")
+      message(FATAL_ERROR "EBNN_SANITIZE: clang's ${ebnn_runtime_name} runtime is not installed (Debian: libclang-rt-<version>-dev)")
+    endif()
+    get_filename_component(ebnn_sanitizer_runtime_dir "${ebnn_sanitizer_runtime}" DIRECTORY)
+    # The runtime first on every link line, so it is the first library loaded
+    # (ASan refuses to start otherwise; libFuzzer's link puts libstdc++
+    # ahead of it), and an rpath to it: it is not on the loader's path.
+    add_link_options("${ebnn_sanitizer_runtime}" "-Wl,-rpath,${ebnn_sanitizer_runtime_dir}")
   endif()
   add_compile_options(${ebnn_sanitize_flags})
   add_link_options(${ebnn_sanitize_flags})
