@@ -1,4 +1,5 @@
 // `ebnn plugins`: every plugin on the search path.
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -32,10 +33,14 @@ const CommandRegistration registration{"plugins", [](CLI::App& app, const Global
             std::cout << "search path:\n";
             for (const auto& dir : registry.search_path()) std::cout << "  " << dir.string() << "\n";
         }
-        std::cout << fmt::format("{:<14} {:<13} {:>3}  {:<8} {}\n", "NAME", "KIND", "API", "VERSION", "FILE");
-        for (const auto& p : plugins)
-            std::cout << fmt::format("{:<14} {:<13} {:>3}  {:<8} {}\n", p.name, to_string(p.kind),
-                                     p.api_version, p.version, p.file.string());
+        // Versions carry git describe ("0.1.0+g8259cb1a2b3c.dirty"): size the column to fit.
+        std::size_t version_width = 8;
+        for (const auto& p : plugins) version_width = std::max(version_width, p.version.size());
+        const auto row = [&](auto name, auto kind, auto api, const std::string& version, const std::string& file) {
+            std::cout << fmt::format("{:<14} {:<13} {:>3}  {:<{}} {}\n", name, kind, api, version, version_width, file);
+        };
+        row("NAME", "KIND", "API", "VERSION", "FILE");
+        for (const auto& p : plugins) row(p.name, to_string(p.kind), p.api_version, p.version, p.file.string());
         return kExitSuccess;
     });
 }};

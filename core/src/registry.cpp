@@ -9,6 +9,7 @@
 #include <boost/dll/shared_library.hpp>
 
 #include "ebnn/error.hpp"
+#include "ebnn/files.hpp"
 #include "ebnn/json_schema.hpp"
 #include "paths.hpp"
 
@@ -115,6 +116,12 @@ std::vector<fs::path> PluginRegistry::default_search_path(const std::vector<fs::
 std::string PluginRegistry::file_name(const std::string& name) { return "ebnn-" + name + ".so"; }
 
 std::shared_ptr<PluginRegistry::Loaded> PluginRegistry::load_file(const fs::path& file) {
+    // dlopen of a FIFO blocks for ever, and of a folder says nothing useful.
+    try {
+        require_regular_file(file);
+    } catch (const Error& e) {
+        throw PluginError(std::string("cannot load plugin: ") + e.what());
+    }
     auto loaded = std::make_shared<Loaded>();
     try {
         // rtld_now: a missing symbol fails here, not at the first call.
@@ -217,7 +224,7 @@ std::vector<PluginInfo> PluginRegistry::discover(std::vector<std::string>* probl
             if (std::any_of(found.begin(), found.end(), [&](auto& p) { return p.name == name; })) continue;
             try {
                 found.push_back(load_file(file)->info);
-            } catch (const PluginError& e) {
+            } catch (const Error& e) {
                 if (problems) problems->push_back(e.what());
             }
         }

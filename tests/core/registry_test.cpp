@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
 #include <dlfcn.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <fstream>
@@ -198,4 +200,21 @@ TEST_CASE("a plugin entry of an unknown kind is refused, naming the kind") {
     auto registry = test_registry();
     CHECK_THROWS_WITH(registry.info("bad-kind"), Contains("ebnn-bad-kind.so") && Contains("kind 7") &&
                                                      Contains("neither 1 (approximator) nor 2 (environment)"));
+}
+
+TEST_CASE("a FIFO or a folder on the search path is refused, not opened") {
+    // dlopen of a FIFO blocked for ever: `ebnn plugins` hung.
+    const auto dir = std::filesystem::temp_directory_path() / ("ebnn-registry-fifo-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir / "ebnn-folder.so");
+    REQUIRE(::mkfifo((dir / "ebnn-fifo.so").c_str(), 0600) == 0);
+    ebnn::PluginRegistry registry({dir});
+    CHECK_THROWS_AS(registry.info("fifo"), ebnn::PluginError);
+    CHECK_THROWS_WITH(registry.info("fifo"), Contains("ebnn-fifo.so") && Contains("not a regular file (a FIFO)"));
+    CHECK_THROWS_WITH(registry.info("folder"), Contains("ebnn-folder.so") && Contains("not a regular file"));
+    std::vector<std::string> problems;
+    registry.discover(&problems);
+    CHECK(std::count_if(problems.begin(), problems.end(),
+                        [](auto& p) { return p.find("ebnn-fifo.so") != std::string::npos; }) == 1);
+    std::filesystem::remove_all(dir);
 }
