@@ -2,11 +2,15 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <latch>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -16,7 +20,9 @@
 
 #include "ebnn/error.hpp"
 #include "ebnn/files.hpp"
+#include "conformance_support.hpp"
 #include "ebnn/finite_difference.hpp"
+#include "ebnn/heap_counter.hpp"
 #include "ebnn/json_schema.hpp"
 #include "ebnn/model_file.hpp"
 #include "ebnn/random.hpp"
@@ -54,11 +60,7 @@ std::string ConformanceReport::format() const {
 }
 
 const std::vector<std::string>& conformance_check_names() {
-    static const std::vector<std::string> names = {
-        "metadata",
-        "parameter schema",
-        "defaults validate",
-        "bad parameters refused",
+    static const std::vector<std::string> names = conformance::after_plugin_checks({
         "construction",
         "value fit",
         "fit determinism",
@@ -66,30 +68,22 @@ const std::vector<std::string>& conformance_check_names() {
         "vjp vs jacobian",
         "predict_and_vjp vs parts",
         "predict_batch vs predict_one",
+        "no allocation in const methods",
         "slope fit",
         "save/load round trip",
+        "refit after load",
         "corrupt model file refused",
         "truncated payload refused",
         "trailing bytes refused",
         "NaN in training data refused",
         "wrong-sized data refused",
         "thread safety",
-    };
+    });
     return names;
 }
 
-namespace {
+namespace conformance {
 
-/// A check that did not hold: its message is the FAIL line's detail.
-struct CheckFailed : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
-
-void require(bool ok, const std::string& message) {
-    if (!ok) throw CheckFailed(message);
-}
-
-// One report line: multi-line messages (schema violations) joined with " | ".
 std::string short_error(const std::exception& e) {
     std::string what;
     for (const char c : std::string(e.what())) {
@@ -110,10 +104,7 @@ std::string exception_kind(const std::exception& e) {
     return typeid(e).name();
 }
 
-/// Runs `body` (which returns the PASS detail); any exception that escapes
-/// it is the check's failure, reported with its type and message.
-template <class Fn>
-void run_check(ConformanceReport& report, const std::string& name, Fn&& body) {
+void run_check(ConformanceReport& report, const std::string& name, const std::function<std::string()>& body) {
     CheckResult result{name, false, ""};
     try {
         result.detail = body();
@@ -128,19 +119,119 @@ void run_check(ConformanceReport& report, const std::string& name, Fn&& body) {
     report.checks.push_back(std::move(result));
 }
 
-/// Expect `fn` to throw E; anything else is a failure message.
-template <class E, class Fn>
-void expect_throw(Fn&& fn, const std::string& what, const char* expected) {
-    try {
-        fn();
-    } catch (const E&) {
-        return;
-    } catch (const std::exception& e) {
-        throw CheckFailed(what + ": threw " + exception_kind(e) + " (" + short_error(e) + "), expected " +
-                          expected);
-    }
-    throw CheckFailed(what + ": accepted, expected " + expected);
+std::vector<std::string> after_plugin_checks(const std::vector<std::string>& kind_checks) {
+    std::vector<std::string> names = {"metadata", "parameter schema", "defaults validate", "bad parameters refused"};
+    names.insert(names.end(), kind_checks.begin(), kind_checks.end());
+    return names;
 }
+
+std::string ThreadRace::run(int threads, const std::function<void(int)>& body) {
+    std::latch start(threads + 1);
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t)
+        pool.emplace_back([&, t] {
+            start.arrive_and_wait();
+            try {
+                body(t);
+            } catch (const std::exception& e) {
+                fail(fmt::format("thread {} threw {}: {}", t, exception_kind(e), short_error(e)));
+            }
+        });
+    start.arrive_and_wait();
+    for (auto& th : pool) th.join();
+    return first_;
+}
+
+void ThreadRace::fail(const std::string& what) {
+    std::lock_guard lock(mutex_);
+    if (first_.empty()) first_ = what;
+    stop_ = true;
+}
+
+bool identical(ConstMatrixRef a, ConstMatrixRef b) {
+    if (a.rows() != b.rows() || a.cols() != b.cols()) return false;
+    for (Index j = 0; j < a.cols(); ++j)
+        for (Index i = 0; i < a.rows(); ++i)
+            if (!(a(i, j) == b(i, j) || (std::isnan(a(i, j)) && std::isnan(b(i, j))))) return false;
+    return true;
+}
+
+std::string open_plugin(PluginRegistry& registry, const std::string& name_or_path, PluginKind kind,
+                        ConformanceReport& report) {
+    report.plugin = name_or_path;
+    const PluginInfo& info = registry.info(name_or_path);  // PluginError: not found, not loadable
+    report.resolved_name = info.name;
+    report.file = info.file.string();
+    report.version = info.version;
+    if (info.kind != kind)
+        throw PluginError(fmt::format("plugin '{}' ({}) is an {} plugin, not an {}", info.name,
+                                      info.file.string(), to_string(info.kind), to_string(kind)));
+    if (name_or_path != info.name) {
+        try {
+            std::error_code ec;
+            if (fs::equivalent(registry.info(info.name).file, info.file, ec)) return info.name;
+        } catch (const PluginError&) {
+            // Not on the search path under its name: model files will name the path.
+        }
+    }
+    return name_or_path;
+}
+
+nlohmann::json check_metadata_and_schema(PluginRegistry& registry, const std::string& ref,
+                                         const nlohmann::json& params, ConformanceReport& report) {
+    run_check(report, "metadata", [&] {
+        const PluginInfo& info = registry.info(ref);
+        require(info.api_version == kPluginApiVersion,
+                fmt::format("API version {}, host speaks {}", info.api_version, kPluginApiVersion));
+        require(!info.name.empty(), "empty name");
+        require(info.file.filename() == PluginRegistry::file_name(info.name),
+                "file " + info.file.filename().string() + " should be named " +
+                    PluginRegistry::file_name(info.name));
+        require(!info.version.empty(), "empty version string");
+        require(!info.description.empty(), "empty description");
+        return fmt::format("{} '{}' {}, API {}", to_string(info.kind), info.name, info.version, info.api_version);
+    });
+
+    run_check(report, "parameter schema", [&] {
+        const auto& schema = registry.info(ref).parameter_schema;
+        check_schema(schema, "parameter schema of '" + ref + "'");
+        require(schema.value("type", "") == "object", "top level must be \"type\": \"object\"");
+        require(schema.contains("additionalProperties") && schema["additionalProperties"] == false,
+                "top level must say \"additionalProperties\": false");
+        const auto props = schema.value("properties", nlohmann::json::object());
+        for (const auto& [key, prop] : props.items()) {
+            require(prop.contains("description"), "property '" + key + "' has no \"description\"");
+            require(prop.contains("default"), "property '" + key + "' has no \"default\"");
+        }
+        return fmt::format("valid draft-07, {} properties, each with description and default", props.size());
+    });
+
+    bool defaults_ok = false;
+    run_check(report, "defaults validate", [&] {
+        const auto defaults = registry.resolve_params(ref, nlohmann::json::object(), "check-plugin");
+        defaults_ok = true;
+        return "defaults: " + defaults.dump();
+    });
+    // The plugin's defaults are its own business (a FAIL line); a --params
+    // block that does not validate is the caller's mistake: one ConfigError.
+    if (!defaults_ok) return nullptr;
+    return registry.resolve_params(ref, params, "check-plugin --params");
+}
+
+void check_unknown_key_refused(ConformanceReport& report,
+                               const std::function<void(const nlohmann::json& params)>& create) {
+    run_check(report, "bad parameters refused", [&] {
+        expect_throw<ConfigError>([&] { create({{"no_such_key", 1}}); }, "params {\"no_such_key\": 1}",
+                                  "ConfigError");
+        return std::string("{\"no_such_key\": 1} -> ConfigError");
+    });
+}
+
+}  // namespace conformance
+
+namespace {
+
+using namespace conformance;
 
 Matrix uniform_matrix(Rng& rng, Index rows, Index cols, double lo = -1.0, double hi = 1.0) {
     Matrix m(rows, cols);
@@ -197,13 +288,6 @@ double variance_loss(const TrainingSet& data) {
     return (data.targets.colwise() - mean).colwise().squaredNorm().mean();
 }
 
-bool identical(const Matrix& a, const Matrix& b) {
-    return a.rows() == b.rows() && a.cols() == b.cols() &&
-           std::equal(a.data(), a.data() + a.size(), b.data(), [](double x, double y) {
-               return x == y || (std::isnan(x) && std::isnan(y));
-           });
-}
-
 Matrix predictions(const Approximator& model, const Matrix& X) {
     Matrix Y(model.output_dim(), X.cols());
     model.predict_batch(X, Y);
@@ -214,6 +298,11 @@ std::string payload_of(const Approximator& model) {
     std::ostringstream out;
     model.save(out);
     return std::move(out).str();
+}
+
+ApproximatorSpec spec_with_seed(ApproximatorSpec spec, std::uint64_t seed) {
+    spec.seed = seed;
+    return spec;
 }
 
 std::string sci(double x) { return fmt::format("{:.2e}", x); }
@@ -245,13 +334,12 @@ struct ScratchDir {
 
 ConformanceReport check_approximator_plugin(PluginRegistry& registry, const std::string& name_or_path,
                                             const ConformanceOptions& options) {
+    using namespace conformance;
     ConformanceReport report;
-    report.plugin = name_or_path;
+    // A plugin that is missing, not an approximator, or given params that do
+    // not validate is one error (PluginError, ConfigError), not a report.
+    const std::string ref = open_plugin(registry, name_or_path, PluginKind::approximator, report);
     const Index in = options.input_dim, out = options.output_dim;
-    // How the model file names the plugin: its own name when that name finds
-    // this very file on the search path, the path otherwise.
-    std::string ref = name_or_path;
-    nlohmann::json resolved_params;
     std::shared_ptr<Approximator> model, twin;
     ApproximatorSpec spec;
     Rng data_rng(derive_seed(options.seed, "conformance/data"));
@@ -268,57 +356,9 @@ ConformanceReport check_approximator_plugin(PluginRegistry& registry, const std:
         return registry.create_approximator(ref, s, "check-plugin");
     };
 
-    run_check(report, "metadata", [&] {
-        const PluginInfo& info = registry.info(name_or_path);
-        report.resolved_name = info.name;
-        report.file = info.file.string();
-        report.version = info.version;
-        require(info.kind == PluginKind::approximator,
-                "plugin is an " + std::string(to_string(info.kind)) + ", not an approximator");
-        require(info.api_version == kPluginApiVersion,
-                fmt::format("API version {}, host speaks {}", info.api_version, kPluginApiVersion));
-        require(!info.name.empty(), "empty name");
-        require(info.file.filename() == PluginRegistry::file_name(info.name),
-                "file " + info.file.filename().string() + " should be named " +
-                    PluginRegistry::file_name(info.name));
-        require(!info.version.empty(), "empty version string");
-        require(!info.description.empty(), "empty description");
-        if (ref != info.name) {
-            try {
-                std::error_code ec;
-                if (fs::equivalent(registry.info(info.name).file, info.file, ec)) ref = info.name;
-            } catch (const PluginError&) {
-                // Not on the search path under its name: model files will name the path.
-            }
-        }
-        return fmt::format("approximator '{}' {}, API {}", info.name, info.version, info.api_version);
-    });
-
-    run_check(report, "parameter schema", [&] {
-        const auto& schema = registry.info(ref).parameter_schema;
-        check_schema(schema, "parameter schema of '" + ref + "'");
-        require(schema.value("type", "") == "object", "top level must be \"type\": \"object\"");
-        require(schema.contains("additionalProperties") && schema["additionalProperties"] == false,
-                "top level must say \"additionalProperties\": false");
-        const auto props = schema.value("properties", nlohmann::json::object());
-        for (const auto& [key, prop] : props.items()) {
-            require(prop.contains("description"), "property '" + key + "' has no \"description\"");
-            require(prop.contains("default"), "property '" + key + "' has no \"default\"");
-        }
-        return fmt::format("valid draft-07, {} properties, each with description and default", props.size());
-    });
-
-    run_check(report, "defaults validate", [&] {
-        const auto defaults = registry.resolve_params(ref, nlohmann::json::object(), "check-plugin");
-        resolved_params = registry.resolve_params(ref, options.params, "check-plugin --params");
-        return "defaults: " + defaults.dump();
-    });
-
-    run_check(report, "bad parameters refused", [&] {
-        ApproximatorSpec bad{in, out, {{"no_such_key", 1}}, options.seed};
-        expect_throw<ConfigError>([&] { registry.create_approximator(ref, bad, "check-plugin"); },
-                                  "params {\"no_such_key\": 1}", "ConfigError");
-        return std::string("{\"no_such_key\": 1} -> ConfigError");
+    const nlohmann::json resolved_params = check_metadata_and_schema(registry, ref, options.params, report);
+    check_unknown_key_refused(report, [&](const nlohmann::json& params) {
+        registry.create_approximator(ref, ApproximatorSpec{in, out, params, options.seed}, "check-plugin");
     });
 
     double loss_before = std::numeric_limits<double>::quiet_NaN();
@@ -423,6 +463,40 @@ ConformanceReport check_approximator_plugin(PluginRegistry& registry, const std:
                            sci(options.consistency_tolerance));
     });
 
+    run_check(report, "no allocation in const methods", [&] {
+        need_model();
+        const HeapAllocationCounter count = heap_allocation_counter();
+        if (!count)
+            return std::string("not measured: this program counts no heap allocations "
+                               "(`ebnn check-plugin` does; see ebnn/heap_counter.hpp)");
+        // The methods of the learner's inner loops, with caller-sized outputs
+        // as it passes them; the first calls may grow a per-thread scratch
+        // buffer, the later ones may not allocate. (jacobian() is not one of
+        // them: its default, rows by VJP, allocates its two vectors.)
+        Matrix Y(out, batch.cols());
+        Vector y(out), g(in);
+        const std::vector<std::pair<const char*, std::function<void(Index)>>> methods = {
+            {"predict_batch", [&](Index) { model->predict_batch(batch, Y); }},
+            {"predict_one", [&](Index p) { model->predict_one(probes.col(p), y); }},
+            {"vjp", [&](Index p) { model->vjp(probes.col(p), cotangents.col(p), g); }},
+            {"predict_and_vjp", [&](Index p) { model->predict_and_vjp(probes.col(p), cotangents.col(p), y, g); }},
+        };
+        std::string allocating;
+        constexpr int kRepeats = 5;
+        for (const auto& [name, call] : methods) {
+            for (Index p = 0; p < probes.cols(); ++p) call(p);  // warm-up
+            const std::uint64_t before = count().calls;
+            for (int r = 0; r < kRepeats; ++r)
+                for (Index p = 0; p < probes.cols(); ++p) call(p);
+            const std::uint64_t made = count().calls - before;
+            if (made > 0)
+                allocating += fmt::format("{}{} ({} allocations in {} calls)", allocating.empty() ? "" : ", ", name,
+                                          made, kRepeats * probes.cols());
+        }
+        require(allocating.empty(), "allocates on the heap after warm-up: " + allocating);
+        return fmt::format("{} calls of each after warm-up: no heap allocation", kRepeats * probes.cols());
+    });
+
     run_check(report, "slope fit", [&] {
         need_model();
         Rng rng(derive_seed(options.seed, "conformance/slopes"));
@@ -464,6 +538,30 @@ ConformanceReport check_approximator_plugin(PluginRegistry& registry, const std:
         }
         require(payload_of(*loaded.model) == payload_of(*model), "saving the loaded model gives different bytes");
         return fmt::format("{} payload bytes; predictions, vjp and re-saved bytes identical", payload_of(*model).size());
+    });
+
+    run_check(report, "refit after load", [&] {
+        need_model();
+        // A loaded model must carry everything a later fit uses (learned
+        // weights, scaling, random streams, ...): fitted once, saved, loaded,
+        // then both fitted again on the same data, it and the original must
+        // stay indistinguishable.
+        Rng rng(derive_seed(options.seed, "conformance/refit"));
+        auto original = make(options.seed + 3);
+        original->fit(train);
+        const fs::path path = scratch.path / "refit.ebnn";
+        save_model_file(path, ref, spec_with_seed(spec, options.seed + 3), *original);
+        const LoadedModel loaded = load_model_file(path, registry);
+        for (int round = 1; round <= 2; ++round) {
+            const TrainingSet more = target.sample(rng, 30, false);
+            original->fit(more);
+            loaded.model->fit(more);
+            require(identical(predictions(*original, batch), predictions(*loaded.model, batch)),
+                    fmt::format("after fit {} on new data the loaded model predicts differently from the "
+                                "original: its saved state misses something fit() uses",
+                                round));
+        }
+        return std::string("fitted, saved, loaded, then fitted twice more: predictions identical");
     });
 
     run_check(report, "corrupt model file refused", [&] {
@@ -547,58 +645,91 @@ ConformanceReport check_approximator_plugin(PluginRegistry& registry, const std:
     run_check(report, "thread safety", [&] {
         need_model();
         const Approximator& m = *model;
-        struct Results {
-            Matrix batch_y, ys, grads, jacs;
+        // Every const method on one shared object from many threads at once,
+        // each call compared with the single-threaded result. A race in
+        // shared scratch memory shows as a wrong result only when another
+        // thread writes the scratch between one call's write and its read,
+        // so the threads call with different arguments (each walks the
+        // probes from its own offset), every method in turn (a thread
+        // preempted inside one is overtaken by others calling it), more
+        // threads than cores (preemption inside a method is what exposes a
+        // race on a loaded machine), for a minimum time. The first wrong
+        // result stops them.
+        struct Outputs {
+            Vector y, g, y2, g2;
+            Matrix J, Y;
         };
-        auto compute = [&](Results& r) {
-            r.batch_y.resize(out, batch.cols());
-            m.predict_batch(batch, r.batch_y);
-            r.ys.resize(out, probes.cols());
-            r.grads.resize(in, probes.cols());
-            r.jacs.resize(out * in, probes.cols());
-            Vector y(out), g(in), g2(in);
-            Matrix J(out, in);
-            for (Index p = 0; p < probes.cols(); ++p) {
-                m.predict_one(probes.col(p), y);
-                m.vjp(probes.col(p), cotangents.col(p), g);
-                m.predict_and_vjp(probes.col(p), cotangents.col(p), y, g2);
-                m.jacobian(probes.col(p), J);
-                r.ys.col(p) = y;
-                r.grads.col(p) = g + g2;
-                r.jacs.col(p) = J.reshaped();
+        auto sized = [&] {
+            return Outputs{Vector(out), Vector(in), Vector(out), Vector(in), Matrix(out, in), Matrix(out, batch.cols())};
+        };
+        // Method k on probe p into r; true if it matches `want`.
+        constexpr int kMethods = 5;
+        const char* const method_names[kMethods] = {"predict_one", "vjp", "predict_and_vjp", "jacobian",
+                                                    "predict_batch"};
+        auto call = [&](int k, Index p, Outputs& r) {
+            switch (k) {
+                case 0: m.predict_one(probes.col(p), r.y); break;
+                case 1: m.vjp(probes.col(p), cotangents.col(p), r.g); break;
+                case 2: m.predict_and_vjp(probes.col(p), cotangents.col(p), r.y2, r.g2); break;
+                case 3: m.jacobian(probes.col(p), r.J); break;
+                default: m.predict_batch(batch, r.Y); break;
             }
         };
-        Results reference;
-        compute(reference);
+        auto matches = [&](int k, const Outputs& r, const Outputs& want) {
+            switch (k) {
+                case 0: return identical(r.y, want.y);
+                case 1: return identical(r.g, want.g);
+                case 2: return identical(r.y2, want.y2) && identical(r.g2, want.g2);
+                case 3: return identical(r.J, want.J);
+                default: return identical(r.Y, want.Y);
+            }
+        };
+        std::vector<Outputs> reference;
+        for (Index p = 0; p < probes.cols(); ++p) {
+            reference.push_back(sized());
+            for (int k = 0; k < kMethods; ++k) call(k, p, reference.back());
+        }
+
         const int threads = std::max(2, options.threads);
-        constexpr int kRounds = 25;
-        std::atomic<int> mismatches{0}, ready{0};
-        std::atomic<bool> go{false};
-        std::vector<std::string> errors(static_cast<std::size_t>(threads));
-        std::vector<std::thread> pool;
-        for (int t = 0; t < threads; ++t)
-            pool.emplace_back([&, t] {
-                ++ready;
-                while (!go.load()) std::this_thread::yield();
-                try {
-                    Results r;
-                    for (int round = 0; round < kRounds; ++round) {
-                        compute(r);
-                        if (!identical(r.batch_y, reference.batch_y) || !identical(r.ys, reference.ys) ||
-                            !identical(r.grads, reference.grads) || !identical(r.jacs, reference.jacs))
-                            ++mismatches;
+        // What exposes a race is a call overtaken by another thread's call of
+        // the same object (concurrently, or while it was preempted): run at
+        // least race_seconds and until enough calls were overtaken, which on
+        // a loaded machine takes longer (at most 20 x race_seconds).
+        constexpr long kMinOvertaken = 20000;
+        std::atomic<long> calls{0}, completed{0}, overtaken{0};
+        const auto now = std::chrono::steady_clock::now();
+        const auto until = now + std::chrono::duration<double>(options.race_seconds);
+        const auto hard_until = now + std::chrono::duration<double>(20 * options.race_seconds);
+        ThreadRace race;
+        const std::string failure = race.run(threads, [&](int t) {
+            Outputs r = sized();
+            long made = 0;
+            for (long round = 0; !race.stopped(); ++round) {
+                const auto time = std::chrono::steady_clock::now();
+                if (time >= hard_until || (time >= until && overtaken.load() >= kMinOvertaken)) break;
+                long overtaken_here = 0;
+                for (Index q = 0; q < probes.cols(); ++q) {
+                    const Index p = (q + t + round) % probes.cols();
+                    for (int k = 0; k < kMethods; ++k) {
+                        const long before = completed.load(std::memory_order_relaxed);
+                        call(k, p, r);
+                        overtaken_here += completed.fetch_add(1, std::memory_order_relaxed) != before;
+                        ++made;
+                        if (!matches(k, r, reference[static_cast<std::size_t>(p)]))
+                            race.fail(fmt::format("{} at probe {} on thread {} differs from the single-threaded "
+                                                  "result",
+                                                  method_names[k], p, t));
                     }
-                } catch (const std::exception& e) {
-                    errors[static_cast<std::size_t>(t)] = short_error(e);
                 }
-            });
-        while (ready.load() < threads) std::this_thread::yield();
-        go = true;
-        for (auto& th : pool) th.join();
-        for (const auto& e : errors) require(e.empty(), "a thread threw: " + e);
-        require(mismatches == 0, fmt::format("{} of {} rounds differ from the single-threaded results",
-                                             mismatches.load(), threads * kRounds));
-        return fmt::format("{} threads x {} rounds of every const method: identical", threads, kRounds);
+                overtaken += overtaken_here;
+            }
+            calls += made;
+        });
+        require(failure.empty(), fmt::format("{} ({} threads, {} calls, {} overtaken by another thread's)", failure,
+                                             threads, calls.load(), overtaken.load()));
+        return fmt::format("{} threads, {} calls of the const methods on one object, {} overtaken by another "
+                           "thread's: identical",
+                           threads, calls.load(), overtaken.load());
     });
 
     return report;

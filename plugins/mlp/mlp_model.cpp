@@ -19,7 +19,10 @@ namespace ebnn::mlp {
 namespace {
 
 constexpr char kMagic[8] = {'E', 'B', 'N', 'N', '-', 'M', 'L', 'P'};
-constexpr std::uint32_t kPayloadVersion = 2;  // 2: adds the "fitted" flag
+// 2: adds the "fitted" flag; 3: adds the random streams of later fits (a
+// loaded model refits exactly like the original). Version 2 is still read.
+constexpr std::uint32_t kPayloadVersion = 3;
+constexpr std::uint32_t kOldestPayloadVersion = 2;
 
 std::string describe(const std::vector<Index>& sizes) {
     std::string s;
@@ -239,6 +242,17 @@ FitReport MlpApproximator::fit(const TrainingSet& data) {
     return result;
 }
 
+namespace {
+
+// The streams the next fit draws from (validation split, shuffles): without
+// them a loaded model's next fit would differ from the original's.
+void write_streams(std::ostream& out, const Rng& split, const Rng& shuffle) {
+    for (const Rng* rng : {&split, &shuffle})
+        for (const std::uint64_t word : rng->state()) binary::write<std::uint64_t>(out, word);
+}
+
+}  // namespace
+
 void MlpApproximator::save(std::ostream& out) const {
     out.write(kMagic, sizeof kMagic);
     binary::write<std::uint32_t>(out, kPayloadVersion);
@@ -255,6 +269,7 @@ void MlpApproximator::save(std::ostream& out) const {
         binary::write_matrix(out, net_.weight(l));
         binary::write_matrix(out, net_.bias(l));
     }
+    write_streams(out, split_rng_, shuffle_rng_);
 }
 
 namespace {
@@ -265,6 +280,13 @@ namespace {
 
 // Each matrix is read with its expected size as the bound, so a corrupt size
 // is refused before it is allocated.
+Rng read_stream(std::istream& in, const char* what) {
+    Rng::State state;
+    for (auto& word : state) word = binary::read<std::uint64_t>(in);
+    if (state == Rng::State{}) refuse(std::string("the ") + what + " stream has the all-zero state");
+    return Rng::from_state(state);
+}
+
 Vector read_vector(std::istream& in, Index size, const char* what, bool positive) {
     const Matrix m = binary::read_matrix(in, size);
     if (m.rows() != size || m.cols() != 1)
@@ -282,9 +304,9 @@ void MlpApproximator::load(std::istream& in) {
     if (!in.read(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof kMagic) != 0)
         refuse("not an mlp model (bad magic)");
     const auto version = binary::read<std::uint32_t>(in);
-    if (version != kPayloadVersion)
-        refuse("version " + std::to_string(version) + ", this plugin reads version " +
-               std::to_string(kPayloadVersion));
+    if (version < kOldestPayloadVersion || version > kPayloadVersion)
+        refuse("version " + std::to_string(version) + ", this plugin reads versions " +
+               std::to_string(kOldestPayloadVersion) + " to " + std::to_string(kPayloadVersion));
     const auto count = binary::read<std::uint32_t>(in);
     if (count != net_.sizes().size())
         refuse(std::to_string(count) + " layers of units, this model has " +
@@ -324,6 +346,12 @@ void MlpApproximator::load(std::istream& in) {
         net.weight(l) = W;
         net.bias(l) = b.col(0);
     }
+    // Version 2 has no streams: the next fit draws from this object's own.
+    Rng split = split_rng_, shuffle = shuffle_rng_;
+    if (version >= 3) {
+        split = read_stream(in, "split");
+        shuffle = read_stream(in, "shuffle");
+    }
     binary::expect_end(in);
     Network folded = rescale(net, scaler, Scaler::identity(input_dim(), output_dim()));
     // Nothing below throws: the swap is the only change to *this.
@@ -331,6 +359,8 @@ void MlpApproximator::load(std::istream& in) {
     scaler_ = std::move(scaler);
     folded_ = std::move(folded);
     fitted_ = fitted == 1;
+    split_rng_ = split;
+    shuffle_rng_ = shuffle;
 }
 
 }  // namespace ebnn::mlp

@@ -1,65 +1,37 @@
 // No heap allocation on the hot paths: prediction, VJP and Jacobian of a
-// loaded model, and one gradient step of the learner. Counts calls into
-// malloc by replacing it for this executable (glibc supports replacing the
-// malloc family; the plugin's calls bind to these definitions too).
+// loaded model, and one gradient step of the learner. Counts this thread's
+// calls into malloc with the program's counter (core/app/heap_counter.cpp,
+// compiled into this executable as into `ebnn`; the plugin's calls bind to
+// it too).
 #include <catch2/catch.hpp>
 
-#include <atomic>
 #include <cstddef>
 
+#include "ebnn/heap_counter.hpp"
 #include "mlp_helpers.hpp"
 #include "optimizer.hpp"
 #include "slope_gradient.hpp"
 
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void __libc_free(void*);
-}
-
 namespace {
-std::atomic<long> allocations{0};
-std::atomic<long> bytes{0};  // requested by malloc, calloc, realloc, memalign
+
+ebnn::HeapAllocations counted() {
+    const auto counter = ebnn::heap_allocation_counter();
+    REQUIRE(counter != nullptr);
+    return counter();
 }
 
-extern "C" {
-void* malloc(std::size_t n) {
-    allocations.fetch_add(1, std::memory_order_relaxed);
-    bytes.fetch_add(static_cast<long>(n), std::memory_order_relaxed);
-    return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t size) {
-    allocations.fetch_add(1, std::memory_order_relaxed);
-    bytes.fetch_add(static_cast<long>(n * size), std::memory_order_relaxed);
-    return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t n) {
-    allocations.fetch_add(1, std::memory_order_relaxed);
-    bytes.fetch_add(static_cast<long>(n), std::memory_order_relaxed);
-    return __libc_realloc(p, n);
-}
-void* memalign(std::size_t alignment, std::size_t n) {
-    allocations.fetch_add(1, std::memory_order_relaxed);
-    bytes.fetch_add(static_cast<long>(n), std::memory_order_relaxed);
-    return __libc_memalign(alignment, n);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t n) { return memalign(alignment, n); }
-int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
-    *out = memalign(alignment, n);
-    return *out ? 0 : 12;  // ENOMEM
-}
-void free(void* p) { __libc_free(p); }
-}
+long allocations() { return static_cast<long>(counted().calls); }
+long bytes() { return static_cast<long>(counted().bytes); }
+
+}  // namespace
 
 using namespace mlp_test;
 
 TEST_CASE("mlp: const methods and gradient steps do not allocate") {
     auto model = make(6, 3, {{"hidden", {7, 5}}, {"epochs", 5}});
-    const long before_fit = allocations.load();
+    const long before_fit = allocations();
     model->fit(offset_data(6, 3, 20, 2));
-    REQUIRE(allocations.load() > before_fit);  // the counter sees the plugin's allocations
+    REQUIRE(allocations() > before_fit);  // the counter sees the plugin's allocations
 
     ebnn::Rng rng(1);
     const Vector x = random_vector(rng, 6, 0.0, 6.0), v = random_vector(rng, 3, -1.0, 1.0);
@@ -74,9 +46,9 @@ TEST_CASE("mlp: const methods and gradient steps do not allocate") {
         model->jacobian(x, J);
     };
     hot_path();  // grows this thread's scratch once
-    const long start = allocations.load();
+    const long start = allocations();
     for (int repeat = 0; repeat < 10; ++repeat) hot_path();
-    CHECK(allocations.load() - start == 0);
+    CHECK(allocations() - start == 0);
 
     // One learner step: loss and gradient of a batch with slopes, optimizer update.
     ebnn::mlp::Network net({6, 7, 5, 3}, ebnn::mlp::Activation::tanh, ebnn::mlp::Activation::linear);
@@ -91,13 +63,13 @@ TEST_CASE("mlp: const methods and gradient steps do not allocate") {
     ws.reserve(net, B, true);
     Vector grad = Vector::Zero(net.num_parameters());
     auto opt = ebnn::mlp::make_optimizer({}, net.num_parameters());
-    const long start_step = allocations.load();
+    const long start_step = allocations();
     for (int repeat = 0; repeat < 10; ++repeat) {
         grad.setZero();
         ebnn::mlp::batch_loss(net, {Xb, Yb, S.leftCols(5), alpha}, ws, &grad);
         opt->step(net.parameters(), grad);
     }
-    CHECK(allocations.load() - start_step == 0);
+    CHECK(allocations() - start_step == 0);
 }
 
 namespace {
@@ -120,9 +92,9 @@ struct Count {
 };
 
 Count allocations_of_fit(ebnn::Approximator& model, const ebnn::TrainingSet& data) {
-    const long calls = allocations.load(), start = ::bytes.load();
+    const long calls = allocations(), start = bytes();
     model.fit(data);
-    return {allocations.load() - calls, ::bytes.load() - start};
+    return {allocations() - calls, bytes() - start};
 }
 
 }  // namespace

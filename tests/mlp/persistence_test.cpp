@@ -97,7 +97,10 @@ TEST_CASE("mlp: truncated, corrupted and mismatched payloads are refused") {
     CHECK(refused(patched(16 + 4 * 8, &bad_code, 1)));   // hidden activation
     CHECK(refused(patched(16 + 4 * 8 + 1, &tanh_code, 1)));  // output activation
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    CHECK(refused(patched(bytes.size() - 8, &nan, 8)));  // a weight
+    constexpr std::size_t kStreams = 2 * 4 * 8;  // two generator states at the end
+    CHECK(refused(patched(bytes.size() - kStreams - 8, &nan, 8)));  // a weight
+    const std::string zero_state(32, '\0');
+    CHECK(refused(patched(bytes.size() - 32, zero_state.data(), 32)));  // not a generator state
     const double negative = -1.0;
     const std::uint8_t bad_flag = 2;
     CHECK(refused(patched(16 + 4 * 8 + 2, &bad_flag, 1)));  // the 'fitted' flag
@@ -137,4 +140,42 @@ TEST_CASE("mlp: model files round-trip and refuse corruption") {
     CHECK_THROWS_AS(ebnn::load_model_file(dir / "flipped.ebnn", registry()), ebnn::ModelFileError);
     ebnn::write_file_atomically(dir / "cut.ebnn", bytes.substr(0, bytes.size() - 30));
     CHECK_THROWS_AS(ebnn::load_model_file(dir / "cut.ebnn", registry()), ebnn::ModelFileError);
+}
+
+TEST_CASE("mlp: a loaded model refits exactly like the original") {
+    // The payload carries the random streams of later fits (split, shuffles),
+    // so fitting the loaded model continues where the original would.
+    const auto spec = mlp_test::spec(3, 2, kParams, 1);
+    auto a = registry().create_approximator("mlp", spec);
+    a->fit(data_with_slopes());
+    std::stringstream bytes;
+    a->save(bytes);
+    auto b = registry().create_approximator("mlp", spec);
+    b->load(bytes);
+    const Matrix X = probe_inputs();
+    for (std::uint64_t round = 0; round < 2; ++round) {
+        const auto more = offset_data(3, 2, 30, 40 + round);
+        a->fit(more);
+        b->fit(more);
+        CHECK(same(a->predict_many(X), b->predict_many(X)));
+    }
+}
+
+TEST_CASE("mlp: version-2 payloads (no streams) still load, and refit differently (why version 3 saves them)") {
+    auto a = make(3, 2, kParams, 1);
+    a->fit(data_with_slopes());
+    std::stringstream out;
+    a->save(out);
+    std::string v2 = out.str().substr(0, out.str().size() - 64);
+    const std::uint32_t version = 2;
+    std::memcpy(v2.data() + 8, &version, 4);
+    auto b = make(3, 2, kParams, 1);  // the same seed: only the streams' positions differ
+    std::istringstream in(v2);
+    b->load(in);
+    const Matrix X = probe_inputs();
+    CHECK(same(a->predict_many(X), b->predict_many(X)));
+    const auto more = offset_data(3, 2, 30, 40);
+    a->fit(more);
+    b->fit(more);
+    CHECK_FALSE(same(a->predict_many(X), b->predict_many(X)));
 }

@@ -7,6 +7,7 @@
 
 #include "ebnn/conformance.hpp"
 #include "ebnn/error.hpp"
+#include "ebnn/heap_counter.hpp"
 #include "ebnn/registry.hpp"
 
 namespace {
@@ -54,6 +55,9 @@ TEST_CASE("each broken contract fails its own check", "[sdk]") {
         {"accepts_nan", "NaN in training data refused"},
         {"accepts_wrong_size", "wrong-sized data refused"},
         {"thread_dependent", "thread safety"},
+        {"vjp_allocates", "no allocation in const methods"},
+        {"refit_state", "refit after load"},
+        {"vjp_race", "thread safety"},
     };
     for (const auto& [defect, failing] : cases) {
         const auto report = check("sdk-faulty", {{"defect", defect}});
@@ -63,6 +67,30 @@ TEST_CASE("each broken contract fails its own check", "[sdk]") {
         // The basics are unaffected, so the failure is attributed correctly.
         CHECK(report.at("metadata").passed);
         CHECK(report.at("construction").passed);
+        // The new checks' defects break nothing else.
+        if (defect == "vjp_allocates" || defect == "refit_state" || defect == "vjp_race") CHECK(report.failures() == 1);
+    }
+}
+
+TEST_CASE("the allocation check measures in this program", "[sdk]") {
+    REQUIRE(ebnn::heap_allocation_counter() != nullptr);  // heap_counter.cpp is linked in
+    const auto report = check("sdk-faulty", {{"defect", "vjp_allocates"}});
+    const auto& result = report.at("no allocation in const methods");
+    INFO(result.detail);
+    CHECK(result.detail.find("vjp (") != std::string::npos);  // names the method
+    CHECK(result.detail.find("predict_batch") == std::string::npos);
+}
+
+TEST_CASE("a planted race in shared scratch memory is caught every time", "[sdk][race]") {
+    // The check used to catch this only in some runs; 20 runs in a row now.
+    for (int run = 0; run < 20; ++run) {
+        ebnn::PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
+        ebnn::ConformanceOptions options;
+        options.params = {{"defect", "vjp_race"}};
+        options.seed = 1000 + static_cast<std::uint64_t>(run);
+        const auto report = ebnn::check_approximator_plugin(registry, "sdk-faulty", options);
+        INFO("run " << run << ": " << report.at("thread safety").detail);
+        CHECK_FALSE(report.at("thread safety").passed);
     }
 }
 
@@ -74,16 +102,17 @@ TEST_CASE("a schema that accepts unknown keys fails", "[sdk]") {
     CHECK(report.at("jacobian vs finite differences").passed);
 }
 
-TEST_CASE("a missing plugin and invalid params are reported, not thrown", "[sdk]") {
-    const auto missing = check("sdk-no-such-plugin");
-    CHECK_FALSE(missing.passed());
-    CHECK_FALSE(missing.at("metadata").passed);
-    CHECK(missing.at("metadata").detail.find("no plugin named") != std::string::npos);
-    CHECK_FALSE(missing.at("value fit").passed);
-
-    const auto bad = check("sdk-faulty", {{"ridge", -1}});
-    CHECK_FALSE(bad.at("defaults validate").passed);
-    CHECK(bad.at("defaults validate").detail.find("ridge") != std::string::npos);
+TEST_CASE("a missing plugin, another kind of plugin and invalid params are one error, not a report", "[sdk]") {
+    using Catch::Matchers::Contains;
+    CHECK_THROWS_AS(check("sdk-no-such-plugin"), ebnn::PluginError);
+    CHECK_THROWS_WITH(check("sdk-no-such-plugin"), Contains("sdk-no-such-plugin"));
+    try {
+        check("sdk-faulty", {{"ridge", -1}});
+        FAIL("invalid params accepted");
+    } catch (const ebnn::ConfigError& e) {
+        CHECK_THAT(e.what(), Contains("--params") && Contains("ridge"));
+    }
+    CHECK_THROWS_WITH(check("sdk-faulty-env"), Contains("is an environment plugin, not an approximator"));
 }
 
 TEST_CASE("the checker accepts a path to the .so", "[sdk]") {

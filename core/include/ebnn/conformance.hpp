@@ -24,7 +24,11 @@ struct ConformanceOptions {
     Index input_dim = 3;
     Index output_dim = 2;
     std::uint64_t seed = 20260613;
-    int threads = 4;
+    /// Threads of the thread-safety check (more than cores: see there), and
+    /// the time (seconds) they call the const methods concurrently; the
+    /// check stops at the first wrong result.
+    int threads = 8;
+    double race_seconds = 0.3;
     /// Max scale-aware error (relative_error) of the Jacobian against central
     /// differences with step fd_step.
     double fd_tolerance = 1e-6;
@@ -68,6 +72,9 @@ struct ConformanceReport {
 
 /// Run every check on approximator plugin `name_or_path` (a plugin name
 /// found on the registry's search path, or a path to an ebnn-<name>.so).
+/// A plugin that cannot be loaded or is not an approximator is a
+/// PluginError, params that do not validate a ConfigError: one error, not
+/// a report of failed checks.
 ConformanceReport check_approximator_plugin(PluginRegistry& registry, const std::string& name_or_path,
                                             const ConformanceOptions& options = {});
 

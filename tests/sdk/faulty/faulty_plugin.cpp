@@ -3,6 +3,7 @@
 // fitted (values and slopes) by linear least squares, with one switchable
 // defect per contract clause. Each defect must make its check fail.
 #include <atomic>
+#include <limits>
 #include <memory>
 #include <string>
 #include <thread>
@@ -23,31 +24,55 @@ public:
     Quadratic(const ApproximatorSpec& spec)
         : d_(spec.input_dim), k_(spec.output_dim), defect_(spec.params.at("defect").get<std::string>()),
           ridge_(spec.params.at("ridge").get<double>()), A1_(Matrix::Zero(k_, d_)), A2_(Matrix::Zero(k_, d_)),
-          b_(Vector::Zero(k_)), owner_(std::this_thread::get_id()) {}
+          b_(Vector::Zero(k_)), owner_(std::this_thread::get_id()),
+          shared_scratch_(std::make_unique<std::atomic<double>[]>(static_cast<std::size_t>(d_))) {}
 
     Index input_dim() const override { return d_; }
     Index output_dim() const override { return k_; }
 
+    // The hot paths allocate nothing (products straight into the caller's
+    // buffers, no temporaries), as the contract asks.
     void predict_one(ConstVectorRef x, VectorRef y) const override {
-        y = A1_ * x + A2_ * x.cwiseAbs2() + b_;
+        y.noalias() = A1_ * x;
+        for (Index j = 0; j < d_; ++j) y += (x[j] * x[j]) * A2_.col(j);
+        y += b_;
         if (defect_ == "thread_dependent" && std::this_thread::get_id() != owner_) y.array() += 1e-9;
+        if (defect_ == "nan_q" && fitted_) y.setConstant(std::numeric_limits<double>::quiet_NaN());
     }
     void predict_batch(ConstMatrixRef X, MatrixRef Y) const override {
-        Vector y(k_);
         for (Index c = 0; c < X.cols(); ++c) {
+            auto y = Y.col(c);
             predict_one(X.col(c), y);
             if (defect_ == "batch") y.array() += 1e-6 * static_cast<double>(c);
             if (defect_ == "batch_stride")  // assumes a contiguous Y
                 for (Index r = 0; r < k_; ++r) Y.data()[r + k_ * c] = y[r];
-            else
-                Y.col(c) = y;
         }
     }
     void jacobian(ConstVectorRef x, MatrixRef J) const override {
-        J = A1_ + (defect_ == "jacobian" ? -2.0 : 2.0) * A2_ * x.asDiagonal();
+        J = A1_;
+        for (Index j = 0; j < d_; ++j) J.col(j) += (defect_ == "jacobian" ? -2.0 : 2.0) * x[j] * A2_.col(j);
     }
     void vjp(ConstVectorRef x, ConstVectorRef v, VectorRef out) const override {
-        out = A1_.transpose() * v + 2.0 * x.cwiseProduct(A2_.transpose() * v);
+        if (defect_ == "vjp_allocates") {
+            const Vector a2v = A2_.transpose() * v;  // a heap temporary per call
+            out.noalias() = A1_.transpose() * v;
+            out += 2.0 * x.cwiseProduct(a2v);
+        } else if (defect_ == "vjp_race") {
+            // Scratch shared by every caller, written first and read last: two
+            // threads in vjp at once read each other's numbers. (Relaxed
+            // atomics: the same lost updates as a plain buffer, without
+            // undefined behaviour, so sanitizer builds can run this test.)
+            for (Index j = 0; j < d_; ++j)
+                shared_scratch_[static_cast<std::size_t>(j)].store(2.0 * x[j] * A2_.col(j).dot(v),
+                                                                   std::memory_order_relaxed);
+            out.noalias() = A1_.transpose() * v;
+            for (Index j = 0; j < d_; ++j)
+                out[j] += shared_scratch_[static_cast<std::size_t>(j)].load(std::memory_order_relaxed);
+        } else {
+            out.noalias() = A2_.transpose() * v;
+            out = 2.0 * x.cwiseProduct(out);
+            out.noalias() += A1_.transpose() * v;
+        }
         if (defect_ == "vjp") out *= 1.01;
         if (defect_ == "thread_dependent" && std::this_thread::get_id() != owner_) out.array() += 1e-9;
     }
@@ -86,12 +111,15 @@ public:
         }
         G /= static_cast<double>(n);
         R /= static_cast<double>(n);
-        G.diagonal().head(2 * d_).array() += ridge_;
+        // refit_state: the ridge grows with every fit, and the count is not saved.
+        const double ridge = defect_ == "refit_state" ? ridge_ * static_cast<double>(1 + 1000 * fits_++) : ridge_;
+        G.diagonal().head(2 * d_).array() += ridge;
         const Matrix theta = G.ldlt().solve(R).transpose();  // k x p
         A1_ = theta.leftCols(d_);
         A2_ = theta.middleCols(d_, d_);
         b_ = theta.col(2 * d_);
         if (defect_ == "nondeterministic") b_.array() += 1e-12 * static_cast<double>(++fit_calls_);
+        fitted_ = true;
         FitReport report;
         report.epochs = 1;
         return report;
@@ -131,6 +159,9 @@ private:
     Matrix A1_, A2_;
     Vector b_;
     std::thread::id owner_;
+    bool fitted_ = false;
+    int fits_ = 0;
+    std::unique_ptr<std::atomic<double>[]> shared_scratch_;
     static inline std::atomic<int> fit_calls_{0};
 };
 

@@ -1,0 +1,61 @@
+// Numbers a plugin gets wrong are reported, never a crash: a Q plugin that
+// predicts NaN used to reach Rng::below(0), an integer division by zero
+// (SIGFPE, exit 136, nothing written).
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include "hostile.hpp"
+
+using namespace ebnn::hostile;
+using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
+
+namespace {
+
+/// quick.json, one short run, with the Q function of the test plugin that
+/// predicts NaN once fitted (tests/sdk/faulty, defect "nan_q").
+void write_nan_q_config(const ScratchDir& dir) {
+    auto config = nlohmann::json::parse(read_file(source_dir() / "examples/configs/quick.json"));
+    config["seeds"] = {1};
+    config["threads"] = 1;
+    config["learner"]["episodes"] = 3;
+    config["domain_theory"]["examples_per_action"] = 20;
+    config["domain_theory"]["test_examples_per_action"] = 20;
+    config["domain_theory"]["params"]["epochs"] = 2;
+    config["q_function"] = {{"plugin", "sdk-faulty"}, {"params", {{"defect", "nan_q"}}}};
+    write_file(dir / "exp.json", config.dump(2));
+}
+
+Outcome run_config(const ScratchDir& dir) {
+    return run(ebnn_program(),
+               {"--plugin-path", test_plugin_dir().string(), "run", "exp.json", "--quiet", "--out",
+                (dir / "out").string()},
+               dir.path);
+}
+
+}  // namespace
+
+TEST_CASE("a Q plugin predicting NaN is a numerical error naming the action, not SIGFPE") {
+    ScratchDir dir("nan-q");
+    write_nan_q_config(dir);
+    const auto outcome = run_config(dir);
+    INFO(outcome.err);
+    CHECK(outcome.exit_code == 2);
+    CHECK_THAT(outcome.err, StartsWith("ebnn: error: "));
+    CHECK_THAT(outcome.err, Contains("Q = nan") && Contains("for action "));
+    // No results: the run record (resolved config, seeds, versions) is
+    // written before the runs start, the per-run CSVs only after them.
+    for (const auto& [file, contents] : snapshot(dir.path)) CHECK_FALSE(file.ends_with(".csv"));
+}
+
+// [!mayfail] until the runner (core/src/experiment/runner.cpp) passes the
+// plugin's name to rl::QFunction, which then names it in the error.
+TEST_CASE("a Q plugin predicting NaN is named in the error", "[!mayfail]") {
+    ScratchDir dir("nan-q-named");
+    write_nan_q_config(dir);
+    const auto outcome = run_config(dir);
+    INFO(outcome.err);
+    CHECK(outcome.exit_code == 2);
+    CHECK_THAT(outcome.err, Contains("sdk-faulty"));
+}
