@@ -11,6 +11,7 @@
 #include "ebnn/environment_conformance.hpp"
 #include "ebnn/error.hpp"
 #include "ebnn/files.hpp"
+#include "ebnn/json_schema.hpp"
 #include "ebnn/registry.hpp"
 
 namespace ebnn::app {
@@ -27,13 +28,8 @@ nlohmann::json parse_params(const std::string& text) {
     // "@file.json" reads the block from a file.
     const bool from_file = !text.empty() && text.front() == '@';
     const std::string source = from_file ? read_file(text.substr(1)) : text;
-    nlohmann::json params;
-    try {
-        params = nlohmann::json::parse(source);
-    } catch (const nlohmann::json::parse_error& e) {
-        throw ConfigError("--params " + (from_file ? text.substr(1) : std::string("value")) +
-                          " is not JSON: " + e.what());
-    }
+    // parse_json: duplicate keys and 1e999 are refused, as in config files.
+    const nlohmann::json params = parse_json(source, from_file ? text.substr(1) : std::string("--params"));
     if (!params.is_object()) throw ConfigError("--params must be a JSON object, got " + params.dump());
     return params;
 }

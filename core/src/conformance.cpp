@@ -523,10 +523,13 @@ ConformanceReport check_approximator_plugin(PluginRegistry& registry, const std:
 
     ScratchDir scratch(options.scratch_dir, options.seed);
     const fs::path model_path = scratch.path / "model.ebnn";
+    // Files name the plugin by its registered name; loading builds it from
+    // the reference the user gave, which may be a path off the search path.
+    const ModelFileExpectation expectation{in, out, ref};
     run_check(report, "save/load round trip", [&] {
         need_model();
-        save_model_file(model_path, ref, spec, *model);
-        const LoadedModel loaded = load_model_file(model_path, registry);
+        save_model_file(model_path, report.resolved_name, spec, *model);
+        const LoadedModel loaded = load_model_file(model_path, registry, expectation);
         require(loaded.model->input_dim() == in && loaded.model->output_dim() == out, "dimensions changed");
         require(identical(predictions(*model, batch), predictions(*loaded.model, batch)),
                 "loaded model predicts differently");
@@ -550,8 +553,8 @@ ConformanceReport check_approximator_plugin(PluginRegistry& registry, const std:
         auto original = make(options.seed + 3);
         original->fit(train);
         const fs::path path = scratch.path / "refit.ebnn";
-        save_model_file(path, ref, spec_with_seed(spec, options.seed + 3), *original);
-        const LoadedModel loaded = load_model_file(path, registry);
+        save_model_file(path, report.resolved_name, spec_with_seed(spec, options.seed + 3), *original);
+        const LoadedModel loaded = load_model_file(path, registry, expectation);
         for (int round = 1; round <= 2; ++round) {
             const TrainingSet more = target.sample(rng, 30, false);
             original->fit(more);
@@ -570,13 +573,13 @@ ConformanceReport check_approximator_plugin(PluginRegistry& registry, const std:
         const fs::path bad = scratch.path / "bad.ebnn";
         for (const std::size_t cut : {bytes.size() / 2, bytes.size() - 1}) {
             write_file_atomically(bad, std::string_view(bytes).substr(0, cut));
-            expect_throw<ModelFileError>([&] { load_model_file(bad, registry); },
+            expect_throw<ModelFileError>([&] { load_model_file(bad, registry, expectation); },
                                          fmt::format("file cut to {} of {} bytes", cut, bytes.size()), "ModelFileError");
         }
         std::string flipped = bytes;
         flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 0x5a);
         write_file_atomically(bad, flipped);
-        expect_throw<ModelFileError>([&] { load_model_file(bad, registry); }, "file with a flipped byte",
+        expect_throw<ModelFileError>([&] { load_model_file(bad, registry, expectation); }, "file with a flipped byte",
                                      "ModelFileError");
         return std::string("truncated and corrupted files -> ModelFileError");
     });

@@ -18,15 +18,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // quick.json, made small enough to train its domain theory in a moment.
-std::string small_config() {
-    auto config = nlohmann::json::parse(read_file(source_dir() / "examples/configs/quick.json"));
-    config["seeds"] = {1};
-    config["learner"]["episodes"] = 1;
-    config["domain_theory"]["examples_per_action"] = 16;
-    config["domain_theory"]["test_examples_per_action"] = 16;
-    config["domain_theory"]["params"]["epochs"] = 1;
-    return config.dump(2);
-}
+std::string small_config() { return small_experiment().dump(2); }
 
 // Runs `ebnn args...` in `dir`, expecting a user error: exit 2, one
 // "ebnn: error: " message naming `named`, and no file under `dir` written
@@ -217,4 +209,5 @@ TEST_CASE("a domain-theory cache folder that is a file is a user error naming it
     CHECK(outcome.exit_code == 2);
     CHECK_THAT(outcome.err, StartsWith("ebnn: error: ") && Contains("cache"));
     CHECK(read_file(dir / "cache") == "not a folder");
+    CHECK_FALSE(std::filesystem::exists(dir / "out"));  // refused before the run folder is written
 }

@@ -115,6 +115,17 @@ std::string read_file(const fs::path& file) {
     return text.str();
 }
 
+nlohmann::json small_experiment() {
+    auto config = nlohmann::json::parse(read_file(source_dir() / "examples/configs/quick.json"));
+    config["seeds"] = {1};
+    config["threads"] = 1;
+    config["learner"]["episodes"] = 1;
+    config["domain_theory"]["examples_per_action"] = 20;
+    config["domain_theory"]["test_examples_per_action"] = 20;
+    config["domain_theory"]["params"]["epochs"] = 2;
+    return config;
+}
+
 std::map<std::string, std::string> snapshot(const fs::path& dir) {
     std::map<std::string, std::string> files;
     if (!fs::exists(dir)) return files;

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace ebnn::hostile {
 
 struct Outcome {
@@ -37,6 +39,10 @@ struct ScratchDir {
 
 void write_file(const std::filesystem::path& file, const std::string& text);
 std::string read_file(const std::filesystem::path& file);
+
+/// examples/configs/quick.json cut to seconds: one seed, one thread, one
+/// episode, a tiny mlp domain theory (both of quick's variants).
+nlohmann::json small_experiment();
 
 /// Every regular file under `dir` (relative path) with its contents, to
 /// assert that a refused run wrote or changed nothing.

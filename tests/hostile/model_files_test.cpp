@@ -22,16 +22,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// quick.json cut to seconds: one EBNN variant, one seed, one episode, a
-/// tiny mlp domain theory.
+/// One EBNN variant of the harness's small experiment.
 json small_config() {
-    auto config = json::parse(read_file(source_dir() / "examples/configs/quick.json"));
-    config["seeds"] = {1};
-    config["threads"] = 1;
-    config["learner"]["episodes"] = 1;
-    config["domain_theory"]["examples_per_action"] = 20;
-    config["domain_theory"]["test_examples_per_action"] = 20;
-    config["domain_theory"]["params"]["epochs"] = 2;
+    auto config = small_experiment();
     config["variants"] = {{{"name", "EBNN"}}};
     return config;
 }

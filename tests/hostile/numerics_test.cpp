@@ -16,13 +16,8 @@ namespace {
 /// quick.json, one short run, with the Q function of the test plugin that
 /// predicts NaN once fitted (tests/sdk/faulty, defect "nan_q").
 void write_nan_q_config(const ScratchDir& dir) {
-    auto config = nlohmann::json::parse(read_file(source_dir() / "examples/configs/quick.json"));
-    config["seeds"] = {1};
-    config["threads"] = 1;
+    auto config = small_experiment();
     config["learner"]["episodes"] = 3;
-    config["domain_theory"]["examples_per_action"] = 20;
-    config["domain_theory"]["test_examples_per_action"] = 20;
-    config["domain_theory"]["params"]["epochs"] = 2;
     config["q_function"] = {{"plugin", "sdk-faulty"}, {"params", {{"defect", "nan_q"}}}};
     write_file(dir / "exp.json", config.dump(2));
 }
@@ -49,13 +44,11 @@ TEST_CASE("a Q plugin predicting NaN is a numerical error naming the action, not
     for (const auto& [file, contents] : snapshot(dir.path)) CHECK_FALSE(file.ends_with(".csv"));
 }
 
-// [!mayfail] until the runner (core/src/experiment/runner.cpp) passes the
-// plugin's name to rl::QFunction, which then names it in the error.
-TEST_CASE("a Q plugin predicting NaN is named in the error", "[!mayfail]") {
+TEST_CASE("a Q plugin predicting NaN is named in the error") {
     ScratchDir dir("nan-q-named");
     write_nan_q_config(dir);
     const auto outcome = run_config(dir);
     INFO(outcome.err);
     CHECK(outcome.exit_code == 2);
-    CHECK_THAT(outcome.err, Contains("sdk-faulty"));
+    CHECK_THAT(outcome.err, Contains("Q plugin 'sdk-faulty' predicted Q = nan for action "));
 }

@@ -12,17 +12,6 @@ using Catch::Matchers::StartsWith;
 
 namespace {
 
-nlohmann::json quick_config() {
-    auto config = nlohmann::json::parse(read_file(source_dir() / "examples/configs/quick.json"));
-    config["seeds"] = {1};
-    config["threads"] = 1;
-    config["learner"]["episodes"] = 1;
-    config["domain_theory"]["examples_per_action"] = 20;
-    config["domain_theory"]["test_examples_per_action"] = 20;
-    config["domain_theory"]["params"]["epochs"] = 2;
-    return config;
-}
-
 // `global` goes before the subcommand (e.g. --plugin-path DIR).
 Outcome run_config(const ScratchDir& dir, const nlohmann::json& config, std::vector<std::string> global = {}) {
     write_file(dir / "exp.json", config.dump(2));
@@ -36,7 +25,7 @@ Outcome run_config(const ScratchDir& dir, const nlohmann::json& config, std::vec
 
 TEST_CASE("an ebnn::ConfigError from an approximator plugin's factory is reported, not a crash") {
     ScratchDir dir("factory-error");
-    auto config = quick_config();
+    auto config = small_experiment();
     config["q_function"]["params"]["input_scale"] = {1, 2};  // the world has 4 observations
     const auto outcome = run_config(dir, config);
     INFO(outcome.err);
@@ -48,7 +37,7 @@ TEST_CASE("an ebnn::ConfigError from an approximator plugin's factory is reporte
 
 TEST_CASE("an ebnn::ConfigError from an environment plugin's factory is reported, not a crash") {
     ScratchDir dir("env-factory-error");
-    auto config = quick_config();
+    auto config = small_experiment();
     config["environment"]["params"]["start_region"] = {{"x", {4, 1}}};  // min > max
     const auto outcome = run_config(dir, config);
     INFO(outcome.err);
@@ -59,7 +48,7 @@ TEST_CASE("an ebnn::ConfigError from an environment plugin's factory is reported
 
 TEST_CASE("an ebnn::Error thrown by a plugin object during a run is reported intact") {
     ScratchDir dir("fit-error");
-    auto config = quick_config();
+    auto config = small_experiment();
     config["q_function"] = {{"plugin", "throwing"}, {"params", {{"fit_throws", true}}}};
     const auto outcome = run_config(dir, config, {"--plugin-path", test_plugin_dir().string()});
     INFO(outcome.err);
@@ -69,7 +58,7 @@ TEST_CASE("an ebnn::Error thrown by a plugin object during a run is reported int
 
 TEST_CASE("a factory that throws an int is reported, naming the plugin, not an abort") {
     ScratchDir dir("factory-int");
-    auto config = quick_config();
+    auto config = small_experiment();
     config["q_function"] = {{"plugin", "throwing"}, {"params", {{"factory_throws", "int"}}}};
     const auto outcome = run_config(dir, config, {"--plugin-path", test_plugin_dir().string()});
     INFO(outcome.err);

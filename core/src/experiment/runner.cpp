@@ -180,12 +180,12 @@ RunResult run_single(const ExperimentConfig& config, const Variant& variant, std
     const Index n = env->observation_dim();
     const int A = env->action_count();
 
+    const std::string q_plugin = c["q_function"]["plugin"].get<std::string>();
     std::vector<std::shared_ptr<Approximator>> q_models;
     for (int a = 0; a < A; ++a)
-        q_models.push_back(registry.create_approximator(c["q_function"]["plugin"].get<std::string>(),
-                                                        q_function_spec(variant, n, a, seed),
+        q_models.push_back(registry.create_approximator(q_plugin, q_function_spec(variant, n, a, seed),
                                                         at + variant.origin.at("q_function") + "/params"));
-    rl::QFunction q(std::move(q_models), c["learner"]["q_scale"].get<double>());
+    rl::QFunction q(std::move(q_models), c["learner"]["q_scale"].get<double>(), "Q plugin '" + q_plugin + "'");
 
     std::shared_ptr<const rl::ActionModels> models;
     if (variant.uses_domain_theory()) {
@@ -266,8 +266,25 @@ ExperimentResult run_experiment(const ExperimentConfig& config, PluginRegistry& 
                            : fs::temp_directory_path() / "ebnn-domain-theory-cache";
     DomainTheoryCache cache(cache_root, registry);
 
+    // The run folder first (its errors name it), then the cache folder: one
+    // that cannot be made (a file in the way) fails before anything is
+    // written, and takes the run folder it just made with it.
+    const bool out_existed = write && fs::exists(options.out_dir);
+    if (write) fs::create_directories(options.out_dir / "runs");
+    const bool trains = std::any_of(config.variants.begin(), config.variants.end(), [](const Variant& v) {
+        return v.uses_domain_theory() && v.config["domain_theory"]["path"].get<std::string>().empty();
+    });
+    if (trains) {
+        std::error_code error;
+        fs::create_directories(cache_root, error);
+        if (error || !fs::is_directory(cache_root)) {
+            if (write && !out_existed) fs::remove_all(options.out_dir);
+            throw Error(cache_root.string() + ": cannot use as the domain-theory cache folder: " +
+                        (error ? error.message() : "not a directory"));
+        }
+    }
+
     if (write) {
-        fs::create_directories(options.out_dir / "runs");
         json resolved = config.resolved;
         resolved["seeds"] = seeds;
         resolved["threads"] = threads;
