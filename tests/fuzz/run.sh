@@ -77,7 +77,7 @@ for t in "${targets[@]}"; do
        -print_final_stats=1 -artifact_prefix="$artifacts" "${dict[@]}" ${EBNN_FUZZ_ARGS:-} \
        "$corpus" "$here/corpus/$t" "$shipped" >"$log" 2>&1; then
     grep -E '^(Done|stat::number_of_executed_units|stat::peak_rss_mb)' "$log" | tr '\n' ' '; echo
-    grep -E '#[0-9]+ +(DONE|pulse|NEW|REDUCE).*cov:' "$log" | tail -n 1 || true
+    grep -E "#[0-9]+[[:space:]]+(DONE|pulse|NEW|REDUCE).*cov:" "$log" | tail -n 1 || true
   else
     failed+=("$t")
     echo "fuzz_$t FOUND A PROBLEM; its log ends:"
