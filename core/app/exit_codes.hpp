@@ -1,20 +1,9 @@
 #pragma once
-// The exit codes of the `ebnn` program: the one place that defines them.
-// Shown in `ebnn --help` and documented in README.md ("Exit codes").
+// The `ebnn` program's exit codes (defined in ebnn/exit_codes.hpp, shared
+// with ebnn-cup) as its --help shows them; documented in README.md.
+#include "ebnn/exit_codes.hpp"
 
 namespace ebnn::app {
-
-enum ExitCode : int {
-    kExitSuccess = 0,
-    /// A check that ran and found failures (`check-plugin` with FAILs).
-    kExitCheckFailed = 1,
-    /// Anything the user can fix: a bad command line, config, file, plugin
-    /// or output folder. The message starts with "ebnn: error: " and names
-    /// the file (and the JSON path where there is one).
-    kExitUserError = 2,
-    /// A bug in ebnn: "ebnn: internal error: ".
-    kExitInternalError = 3,
-};
 
 /// The help text's footer.
 inline constexpr const char* kExitCodesHelp =

@@ -143,7 +143,7 @@ TEST_CASE("negative or too large seeds in a config are refused", "[config]") {
     check_refused(config, "/seeds/0");
 }
 
-TEST_CASE("--seeds refuses what is not a seed instead of wrapping it", "[config]") {
+TEST_CASE("a --seeds value that is not a seed is refused instead of wrapped", "[config]") {
     for (const std::string seeds : {"-1", "1,-1", "18446744073709551616", "0x10", "1.5"}) {
         INFO("--seeds " << seeds);
         const auto r = run_config(quick_config(), {"--seeds", seeds});

@@ -10,15 +10,13 @@
 #include "cup/commands.hpp"
 #include "cup/config.hpp"
 #include "ebnn/error.hpp"
+#include "ebnn/exit_codes.hpp"
 #include "ebnn/files.hpp"
 
 namespace {
 
-// The exit codes, the same contract as the `ebnn` program's (README.md).
-enum ExitCode : int { kExitSuccess = 0, kExitUserError = 2, kExitInternalError = 3 };
-
 constexpr const char* kExitCodesHelp =
-    "Exit codes:\n"
+    "Exit codes (README.md):\n"
     "  0  success\n"
     "  2  a user error: bad command line, config, rule file or output folder\n"
     "     (\"ebnn-cup: error: <file>[:<line>]: ...\")\n"
@@ -51,10 +49,10 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
         std::cerr << "ebnn-cup: error: " << e.what() << "\nRun 'ebnn-cup --help' for usage.\n";
-        return kExitUserError;
+        return ebnn::kExitUserError;
     }
 
-    try {
+    return ebnn::run_reporting_errors("ebnn-cup", [&] {
         CupConfig config = load_config(config_file);
         if (!output.empty()) {
             config.output_dir = output;
@@ -69,25 +67,6 @@ int main(int argc, char** argv) {
             ebnn::write_file_atomically(config.output_dir / "ebl.txt", text);
             run_ebnn_command(config, std::cout);
         }
-    } catch (const ebnn::Error& e) {
-        std::cerr << "ebnn-cup: error: " << e.what() << "\n";
-        return kExitUserError;
-    } catch (const fs::filesystem_error& e) {
-        // A results folder the user chose that cannot be created or written.
-        std::cerr << "ebnn-cup: error: " << e.what() << "\n";
-        return kExitUserError;
-    } catch (const std::exception& e) {
-        std::cerr << "ebnn-cup: internal error: " << e.what() << "\n";
-        return kExitInternalError;
-    } catch (...) {
-        std::cerr << "ebnn-cup: internal error: unknown exception\n";
-        return kExitInternalError;
-    }
-    // Output lost to a full disk or a closed pipe is an error, not a success.
-    std::cout.flush();
-    if (!std::cout) {
-        std::cerr << "ebnn-cup: error: cannot write the standard output\n";
-        return kExitUserError;
-    }
-    return kExitSuccess;
+        return ebnn::kExitSuccess;
+    });
 }
