@@ -151,7 +151,10 @@ TEST_CASE("header fields of the wrong type are ModelFileErrors naming the file a
     const std::vector<std::pair<std::string, nlohmann::json>> cases = {
         {"plugin", 7}, {"input_dim", "2"}, {"input_dim", 2.5}, {"output_dim", nullptr},
         {"params", nlohmann::json::array()}, {"seed", -1}, {"seed", "17"}};
-    for (const auto& [key, value] : cases) {
+    for (const auto& entry : cases) {
+        // Named copies: clang 14 cannot capture structured bindings in lambdas.
+        const std::string& key = entry.first;
+        const nlohmann::json& value = entry.second;
         INFO(key << " = " << value.dump());
         const auto bad = with_header(good, f.dir / "mistyped.ebnn", [&](auto& h) { h[key] = value; });
         CHECK_THROWS_AS(ebnn::load_model_file(bad, f.registry), ebnn::ModelFileError);
