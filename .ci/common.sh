@@ -27,24 +27,27 @@ install_missing() {
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
-# configure_sanitized DIR SANITIZERS [CMAKE_ARG...]: a Debug build with -O1
+# configure_sanitized DIR SANITIZERS COMPILER [CMAKE_ARG...]: a Debug build with -O1
 # (plain -O0 makes the learning tests several times slower under the
 # sanitizers) and the sanitizers for every target (cmake/Sanitizers.cmake),
 # configured once.
 configure_sanitized() {
-  local dir=$1 sanitize=$2
-  shift 2
+  local dir=$1 sanitize=$2 cxx=$3
+  shift 3
   [ ! -f "$dir/CMakeCache.txt" ] || return 0
   cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g" \
-        -DCMAKE_CXX_COMPILER="$clang_cxx" -DEBNN_SANITIZE="$sanitize" -DEBNN_BUILD_BENCHMARKS=OFF "$@"
+        -DCMAKE_CXX_COMPILER="$cxx" -DEBNN_SANITIZE="$sanitize" -DEBNN_BUILD_BENCHMARKS=OFF "$@"
 }
 
 # The ASan + UBSan build, shared by .ci/sanitize (the test suite) and
 # .ci/fuzz (the fuzzers are built in it).
 asan_build_dir=${ASAN_BUILD_DIR:-build-asan}
-configure_asan() { configure_sanitized "$asan_build_dir" address,undefined -DEBNN_BUILD_FUZZERS=ON; }
-
 tsan_build_dir=${TSAN_BUILD_DIR:-build-tsan}
+# clang: the fuzzers need it, and it compiles this code about twice as fast as gcc.
+configure_asan() { configure_sanitized "$asan_build_dir" address,undefined "$clang_cxx" -DEBNN_BUILD_FUZZERS=ON; }
+# The TSan build, with GCC: clang 14's shared TSan runtime, which dlopen'ed
+# plugins need, crashes at start-up (cmake/Sanitizers.cmake).
+configure_tsan() { configure_sanitized "$tsan_build_dir" thread g++; }
 
 # Sanitizer run-time options (kept if already set): stop at the first
 # report, with a symbolized stack; leak checks at exit (LSan, part of ASan).

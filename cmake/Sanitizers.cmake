@@ -2,7 +2,7 @@
 # examples, tests), so that a host and the plugins it dlopen()s are compiled
 # alike:
 #   -DEBNN_SANITIZE=address,undefined   ASan + UBSan (UBSan errors are fatal)
-#   -DEBNN_SANITIZE=thread              TSan
+#   -DEBNN_SANITIZE=thread              TSan (GCC: see below)
 #   -DEBNN_BUILD_FUZZERS=ON             libFuzzer targets in tests/fuzz (clang
 #                                       only); adds coverage instrumentation to
 #                                       every target so the fuzzers see the code
@@ -29,6 +29,12 @@ if(EBNN_SANITIZE)
     # printing a warning nobody reads.
     list(APPEND ebnn_sanitize_flags -fno-sanitize-recover=undefined)
   endif()
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND "thread" IN_LIST ebnn_sanitizers)
+    # The shared runtime below is what plugins need, and clang 14's shared
+    # TSan runtime crashes every program at start-up (its __cxa_atexit
+    # interceptor runs before the runtime is initialised). GCC's works.
+    message(FATAL_ERROR "EBNN_SANITIZE=thread: use GCC (-DCMAKE_CXX_COMPILER=g++); clang's shared TSan runtime does not start")
+  endif()
   if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     # One shared sanitizer runtime for the host and every plugin. Clang links
     # a static runtime into executables only, which leaves the plugins'
@@ -37,8 +43,6 @@ if(EBNN_SANITIZE)
     list(APPEND ebnn_sanitize_flags -shared-libsan)
     if("address" IN_LIST ebnn_sanitizers)
       set(ebnn_runtime_name asan)  # ASan's runtime includes UBSan's
-    elseif("thread" IN_LIST ebnn_sanitizers)
-      set(ebnn_runtime_name tsan)
     else()
       set(ebnn_runtime_name ubsan_standalone)
     endif()
