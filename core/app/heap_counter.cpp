@@ -37,7 +37,13 @@ void count(std::size_t bytes) noexcept {
 #endif
 
 #if defined(EBNN_SANITIZED_MALLOC)
+#if __has_include(<sanitizer/allocator_interface.h>)
 #include <sanitizer/allocator_interface.h>
+#else
+// GCC 12 ships the sanitizer runtimes' hook but not this header (clang does).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+#endif
 
 namespace {
 void on_malloc(const volatile void*, std::size_t n) { count(n); }

@@ -63,8 +63,18 @@ TEST_CASE("a FIFO as the config is refused at once, not read forever", "[files]"
 
 TEST_CASE("/dev/zero as the config is refused, not read until memory runs out", "[files]") {
     ScratchDir dir("dev-zero");
-    // The memory cap keeps the machine safe should the file be read after all.
-    expect_user_error_in_shell(dir, "ulimit -v 4000000;", "", {"run", "/dev/zero", "--check"},
+    // The memory cap keeps the machine safe should the file be read after all
+    // (as the old build did). Not under AddressSanitizer, which reserves
+    // terabytes of address space for its shadow memory and cannot start
+    // under a cap.
+#if defined(__SANITIZE_ADDRESS__)
+    const std::string cap;
+#elif defined(__has_feature)
+    const std::string cap = __has_feature(address_sanitizer) ? "" : "ulimit -v 4000000;";
+#else
+    const std::string cap = "ulimit -v 4000000;";
+#endif
+    expect_user_error_in_shell(dir, cap, "", {"run", "/dev/zero", "--check"},
                                "/dev/zero: not a regular file (a character device)");
 }
 

@@ -139,7 +139,7 @@ TEST_CASE("negative or too large seeds in a config are refused", "[config]") {
     auto config = quick_config();
     config["seeds"] = {1, -1};
     check_refused(config, "/seeds/1");
-    config["seeds"] = {json(18446744073709551615ULL)};
+    config["seeds"] = json::array({18446744073709551615ULL});  // not {json(x)}: clang makes that x itself
     check_refused(config, "/seeds/0");
 }
 
