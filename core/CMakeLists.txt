@@ -47,4 +47,6 @@ install(FILES "${CMAKE_CURRENT_BINARY_DIR}/include/ebnn/version.hpp"
   DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/ebnn")
 
 # GCC 12 false positive (bug 105329) inside valijson's inlined std::string code.
-set_source_files_properties(src/json_schema.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_source_files_properties(src/json_schema.cpp PROPERTIES COMPILE_OPTIONS "-Wno-restrict")
+endif()
