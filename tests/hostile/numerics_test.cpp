@@ -31,24 +31,15 @@ Outcome run_config(const ScratchDir& dir) {
 
 }  // namespace
 
-TEST_CASE("a Q plugin predicting NaN is a numerical error naming the action, not SIGFPE") {
+TEST_CASE("a Q plugin predicting NaN is a numerical error naming the plugin and the action, not SIGFPE") {
     ScratchDir dir("nan-q");
     write_nan_q_config(dir);
     const auto outcome = run_config(dir);
     INFO(outcome.err);
     CHECK(outcome.exit_code == 2);
     CHECK_THAT(outcome.err, StartsWith("ebnn: error: "));
-    CHECK_THAT(outcome.err, Contains("Q = nan") && Contains("for action "));
+    CHECK_THAT(outcome.err, Contains("Q plugin 'sdk-faulty' predicted Q = nan for action "));
     // No results: the run record (resolved config, seeds, versions) is
     // written before the runs start, the per-run CSVs only after them.
     for (const auto& [file, contents] : snapshot(dir.path)) CHECK_FALSE(file.ends_with(".csv"));
-}
-
-TEST_CASE("a Q plugin predicting NaN is named in the error") {
-    ScratchDir dir("nan-q-named");
-    write_nan_q_config(dir);
-    const auto outcome = run_config(dir);
-    INFO(outcome.err);
-    CHECK(outcome.exit_code == 2);
-    CHECK_THAT(outcome.err, Contains("Q plugin 'sdk-faulty' predicted Q = nan for action "));
 }
