@@ -26,8 +26,7 @@ const char* to_string(PluginKind kind) {
 }
 
 struct PluginRegistry::Loaded {
-    std::shared_ptr<boost::dll::shared_library> library;
-    const PluginEntry* entry = nullptr;
+    const PluginEntry* entry = nullptr;  ///< in a library that keep_loaded() holds
     PluginInfo info;
 };
 
@@ -123,18 +122,19 @@ std::shared_ptr<PluginRegistry::Loaded> PluginRegistry::load_file(const fs::path
         throw PluginError(std::string("cannot load plugin: ") + e.what());
     }
     auto loaded = std::make_shared<Loaded>();
+    std::shared_ptr<boost::dll::shared_library> library;
     try {
         // rtld_now: a missing symbol fails here, not at the first call.
-        loaded->library = std::make_shared<boost::dll::shared_library>(
-            boost::dll::fs::path(file.string()), boost::dll::load_mode::rtld_now);
+        library = std::make_shared<boost::dll::shared_library>(boost::dll::fs::path(file.string()),
+                                                               boost::dll::load_mode::rtld_now);
     } catch (const std::exception&) {
         throw PluginError("cannot load plugin " + file.string() + ": " + loader_message(file));
     }
-    keep_loaded(loaded->library);
-    if (!loaded->library->has(EBNN_PLUGIN_ENTRY_SYMBOL))
+    keep_loaded(library);
+    if (!library->has(EBNN_PLUGIN_ENTRY_SYMBOL))
         throw PluginError(file.string() + " is not an EBNN plugin: it does not export " +
                           EBNN_PLUGIN_ENTRY_SYMBOL);
-    const auto entry_fn = loaded->library->get<const PluginEntry*()>(EBNN_PLUGIN_ENTRY_SYMBOL);
+    const auto entry_fn = library->get<const PluginEntry*()>(EBNN_PLUGIN_ENTRY_SYMBOL);
     const PluginEntry* entry = entry_fn();
     if (!entry) throw PluginError(file.string() + ": " + EBNN_PLUGIN_ENTRY_SYMBOL + " returned null");
     if (entry->api_version != kPluginApiVersion)
