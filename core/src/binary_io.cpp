@@ -14,7 +14,10 @@ void write_matrix(std::ostream& out, const Matrix& m) {
 Matrix read_matrix(std::istream& in, Index max_elements) {
     const auto rows = read<std::int64_t>(in);
     const auto cols = read<std::int64_t>(in);
-    if (rows < 0 || cols < 0 || (rows > 0 && cols > max_elements / rows))
+    // Each dimension is bounded too: a 0 x 2^40 matrix holds no doubles, yet
+    // every loop over its columns would run 2^40 times.
+    if (rows < 0 || cols < 0 || rows > max_elements || cols > max_elements ||
+        (rows > 0 && cols > max_elements / rows))
         throw ModelFileError("model payload holds a matrix of implausible size " +
                              std::to_string(rows) + " x " + std::to_string(cols));
     Matrix m(rows, cols);
