@@ -2,7 +2,7 @@
 #
 # Builds the plugin library ebnn-<name>.so with the flags every plugin needs:
 # hidden visibility (only ebnn_plugin_entry is exported), position-independent
-# code, linked to ebnn::core. SCHEMA embeds the JSON Schema file as the string
+# code, linked to ebnn::api alone. SCHEMA embeds the JSON Schema file as the string
 # constant `ebnn_plugin_schema::text` in the generated header
 # <ebnn_plugin_schema.hpp>, so the exported schema and the shipped file can
 # never differ. The generated header <ebnn_plugin_version.hpp> holds
@@ -42,11 +42,11 @@ function(ebnn_add_plugin)
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON
     POSITION_INDEPENDENT_CODE ON
-    # Installed at <libdir>/ebnn/plugins: find libebnn_core in <libdir> even
+    # Installed at <libdir>/ebnn/plugins: find libebnn_api in <libdir> even
     # when a host other than `ebnn` loads the plugin.
     INSTALL_RPATH "$ORIGIN/../..")
   target_compile_features(${target} PRIVATE cxx_std_20)
-  target_link_libraries(${target} PRIVATE ebnn::core)
+  target_link_libraries(${target} PRIVATE ebnn::api)
   target_link_options(${target} PRIVATE "-Wl,--no-undefined")
   set(gen_dir "${CMAKE_CURRENT_BINARY_DIR}/${target}-generated")
   if(NOT ARG_VERSION)

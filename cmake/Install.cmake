@@ -1,15 +1,15 @@
 # Installs the CMake package `ebnn` so an outside project can write
 #   find_package(ebnn CONFIG REQUIRED)
 #   ebnn_add_plugin(NAME mine SOURCES mine.cpp SCHEMA mine.schema.json)
-# and get the imported target ebnn::core plus the plugin helper.
-# The core library, its headers, the `ebnn` program, the shipped plugins and
-# the schemas are installed by their own folders; this file adds the package.
+# and get the imported targets ebnn::api, ebnn::host, ebnn::ebl, ebnn::rl,
+# ebnn::experiment, ebnn::testing (components of the package) plus the plugin
+# helper. The libraries, their headers, the `ebnn` program, the shipped
+# plugins and the schemas are installed by their own folders; this file adds
+# the package.
 include(CMakePackageConfigHelpers)
 
 set(EBNN_INSTALL_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/ebnn")
 
-# Exported as ebnn::core (the in-tree alias has the same name).
-set_target_properties(ebnn_core PROPERTIES EXPORT_NAME core)
 install(EXPORT ebnnTargets
   NAMESPACE ebnn::
   FILE ebnnTargets.cmake

@@ -10,7 +10,7 @@ target_link_libraries(ebnn_test_main PUBLIC Catch2::Catch2)
 function(ebnn_add_test)
   cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
-  target_link_libraries(${ARG_NAME} PRIVATE ebnn_test_main ebnn::core Catch2::Catch2 ${ARG_LIBS})
+  target_link_libraries(${ARG_NAME} PRIVATE ebnn_test_main ebnn::experiment ebnn::testing Catch2::Catch2 ${ARG_LIBS})
   target_include_directories(${ARG_NAME} PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")
   target_compile_definitions(${ARG_NAME} PRIVATE
     EBNN_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins"

@@ -5,6 +5,6 @@ ebnn_add_plugin(NAME xavier
 
 # xavier-probe: success rates of a random and a camera-servo policy.
 add_executable(xavier-probe probe.cpp params.cpp)
-target_link_libraries(xavier-probe PRIVATE ebnn::core)
+target_link_libraries(xavier-probe PRIVATE ebnn::host)
 set_target_properties(xavier-probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 add_dependencies(xavier-probe ebnn-xavier)

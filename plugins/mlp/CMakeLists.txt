@@ -7,7 +7,7 @@ set_target_properties(ebnn_mlp_objects PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
-target_link_libraries(ebnn_mlp_objects PUBLIC ebnn::core)
+target_link_libraries(ebnn_mlp_objects PUBLIC ebnn::api)
 target_include_directories(ebnn_mlp_objects INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}")
 
 ebnn_add_plugin(NAME mlp

@@ -1,4 +1,4 @@
-// Domain-theory folders (core/include/ebnn/experiment/domain_theory_store.hpp):
+// Domain-theory folders (core/experiment/include/ebnn/experiment/domain_theory_store.hpp):
 // the fuzzed input is the folder's manifest.json, next to real model files
 // of a tiny domain theory that the target trains once at start-up (simworld,
 // nearest-neighbour action models). Each input is loaded as a config's

@@ -1,4 +1,4 @@
-// Model files (core/include/ebnn/model_file.hpp) and, behind their header,
+// Model files (core/host/include/ebnn/model_file.hpp) and, behind their header,
 // the approximator plugins' load(): the file is opened as `ebnn` opens a
 // saved model, and a model that loads must then answer a prediction, a VJP
 // and a Jacobian (a payload that loads into an inconsistent state shows up

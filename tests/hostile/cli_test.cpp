@@ -175,12 +175,12 @@ TEST_CASE("output that cannot be written to the standard output is an error, not
 
 TEST_CASE("`ebnn plugins` finding no plugin at all is a user error, not an empty table", "[cli]") {
     ScratchDir dir("no-plugins");
-    // The core library away from the build tree (found through
+    // The host library (which finds the plugins) away from the build tree (found through
     // LD_LIBRARY_PATH before the program's RUNPATH): no plugin folder exists
     // beside it, and EBNN_PLUGIN_PATH is empty.
     fs::create_directories(dir / "lib");
-    fs::copy_file(ebnn_program().parent_path().parent_path() / "core" / "libebnn_core.so.0",
-                  dir / "lib" / "libebnn_core.so.0");
+    fs::copy_file(ebnn_program().parent_path().parent_path() / "lib" / "libebnn_host.so.0",
+                  dir / "lib" / "libebnn_host.so.0");
     expect_user_error_in_shell(dir, "export LD_LIBRARY_PATH=lib EBNN_PLUGIN_PATH=;", "", {"plugins"},
                                "no plugins found; searched:");
 }

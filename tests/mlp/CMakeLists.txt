@@ -6,11 +6,9 @@ ebnn_add_test(NAME test_mlp
   SOURCES derivatives_test.cpp gradient_test.cpp fit_test.cpp persistence_test.cpp
           params_test.cpp threads_test.cpp conformance_test.cpp
           trainer_test.cpp
-          "${PROJECT_SOURCE_DIR}/core/app/heap_counter.cpp"  # the conformance check counts allocations
-  LIBS ebnn_mlp_objects)
+  LIBS ebnn_mlp_objects ebnn::heap_counter_hook)  # the conformance check counts allocations
 add_dependencies(test_mlp ebnn-mlp)
 
 # Its own executable: nothing else runs in it while it counts allocations.
-ebnn_add_test(NAME test_mlp_alloc SOURCES alloc_test.cpp "${PROJECT_SOURCE_DIR}/core/app/heap_counter.cpp"
-  LIBS ebnn_mlp_objects)
+ebnn_add_test(NAME test_mlp_alloc SOURCES alloc_test.cpp LIBS ebnn_mlp_objects ebnn::heap_counter_hook)
 add_dependencies(test_mlp_alloc ebnn-mlp)

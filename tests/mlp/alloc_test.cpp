@@ -1,6 +1,6 @@
 // No heap allocation on the hot paths: prediction, VJP and Jacobian of a
 // loaded model, and one gradient step of the learner. Counts this thread's
-// calls into malloc with the program's counter (core/app/heap_counter.cpp,
+// calls into malloc with the program's counter (core/testing/hook/heap_counter_hook.cpp,
 // compiled into this executable as into `ebnn`; the plugin's calls bind to
 // it too).
 #include <catch2/catch.hpp>

@@ -20,10 +20,10 @@ endforeach()
 add_custom_target(ebnn_sdk_test_plugins
   DEPENDS ebnn-sdk-faulty ebnn-sdk-loose ebnn-sdk-faulty-env ebnn-sdk-loose-env ebnn-sdk-bad-default-env)
 
-# heap_counter.cpp: this executable counts its heap allocations, as `ebnn`
-# does, so the allocation check measures here too.
+# ebnn::heap_counter_hook: this executable counts its heap allocations, as
+# `ebnn` does, so the allocation check measures here too.
 ebnn_add_test(NAME test_sdk SOURCES conformance_test.cpp environment_conformance_test.cpp
-                                    "${PROJECT_SOURCE_DIR}/core/app/heap_counter.cpp")
+              LIBS ebnn::heap_counter_hook)
 add_dependencies(test_sdk ebnn_sdk_test_plugins)
 # The shipped approximators and environments are checked too; build them first when present.
 ebnn_test_uses_plugins(test_sdk EBNN_SDK_SHIPPED_APPROXIMATORS mlp nearest)

@@ -33,7 +33,9 @@ for f in ebnnConfigVersion.cmake ebnnTargets.cmake EbnnPlugin.cmake; do
     [[ -f "$(dirname "$config")/$f" ]] || fail "package file $f missing"
 done
 libdir=$(dirname "$(dirname "$(dirname "$config")")")
-[[ -f "$libdir/libebnn_core.so" ]] || fail "libebnn_core.so not in $libdir"
+for lib in api host ebl rl experiment testing; do
+    [[ -f "$libdir/libebnn_$lib.so" ]] || fail "libebnn_$lib.so not in $libdir"
+done
 [[ -f "$prefix/include/ebnn/approximator.hpp" && -f "$prefix/include/ebnn/version.hpp" ]] || fail "headers missing"
 [[ -x "$prefix/bin/ebnn" ]] || fail "bin/ebnn missing"
 ls "$libdir/ebnn/plugins/"ebnn-*.so >/dev/null 2>&1 || fail "no plugins installed in $libdir/ebnn/plugins"

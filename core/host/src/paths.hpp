@@ -5,10 +5,10 @@
 
 namespace ebnn::detail {
 
-/// The folder holding libebnn_core.so (the build tree's or the install's).
-std::filesystem::path core_library_dir();
+/// The folder holding libebnn_host.so (the build tree's or the install's).
+std::filesystem::path host_library_dir();
 
-/// True when this is the build tree's libebnn_core.so, not an installed copy:
+/// True when this is the build tree's libebnn_host.so, not an installed copy:
 /// only then is the build tree's plugin folder on the search path.
 bool running_from_build_tree();
 

@@ -1,8 +1,8 @@
 #pragma once
 // One exception family, so callers can tell bad input from bugs.
 //
-// These classes live in libebnn_core (EBNN_API, destructors defined in
-// core/src/error.cpp): an exception a plugin throws is an object of the
+// These classes live in libebnn_api (EBNN_API, destructors defined in
+// core/api/src/error.cpp): an exception a plugin throws is an object of the
 // core's type, whose vtable stays valid whatever happens to the plugin.
 #include <stdexcept>
 #include <string>

@@ -3,7 +3,7 @@
 // paths allocate nothing. Only a program can count them (it must replace
 // malloc, or hook a sanitizer's allocator), so the counting code is part of
 // the program, not of this library: the `ebnn` program and the test
-// executables that run the conformance checks compile core/app/heap_counter.cpp,
+// executables that run the conformance checks link ebnn::heap_counter_hook,
 // which registers its counter here at start-up. A library or program
 // without it counts nothing, and the check says it could not measure.
 #include <cstdint>

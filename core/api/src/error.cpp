@@ -3,7 +3,7 @@
 namespace ebnn {
 
 // Out-of-line key functions: the vtables and type_info of the error family
-// are emitted here, in libebnn_core, and nowhere else (see error.hpp).
+// are emitted here, in libebnn_api, and nowhere else (see error.hpp).
 Error::~Error() = default;
 ConfigError::~ConfigError() = default;
 PluginError::~PluginError() = default;

@@ -4,7 +4,7 @@
 
 namespace ebnn::detail {
 
-std::filesystem::path core_library_dir() {
+std::filesystem::path host_library_dir() {
     boost::system::error_code ec;
     const auto self = boost::dll::this_line_location(ec);
     if (ec) return {};
@@ -13,15 +13,15 @@ std::filesystem::path core_library_dir() {
 
 bool running_from_build_tree() {
     std::error_code ec;
-    return std::filesystem::equivalent(core_library_dir(), EBNN_BUILD_CORE_DIR, ec);
+    return std::filesystem::equivalent(host_library_dir(), EBNN_BUILD_CORE_DIR, ec);
 }
 
 std::filesystem::path installed_plugin_dir() {
-    return core_library_dir() / EBNN_INSTALL_LIB_TO_PLUGINS;
+    return host_library_dir() / EBNN_INSTALL_LIB_TO_PLUGINS;
 }
 
 std::filesystem::path installed_schema_dir() {
-    return (core_library_dir() / EBNN_INSTALL_LIB_TO_SCHEMAS).lexically_normal();
+    return (host_library_dir() / EBNN_INSTALL_LIB_TO_SCHEMAS).lexically_normal();
 }
 
 }  // namespace ebnn::detail
