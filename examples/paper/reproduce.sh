@@ -3,7 +3,7 @@
 # runs) from the configs in examples/paper/configs, then tabulates and plots
 # them (summarize.sh, plot.sh). See examples/paper/README.md.
 #
-#   reproduce.sh [--quick] [--build DIR] [--runs DIR] [--results DIR] [--threads N] [--only LIST]
+#   reproduce.sh [--quick] [--build DIR] [--runs DIR] [--results DIR] [--threads N] [--only LIST] [--no-plots]
 #
 #   --quick     small versions (configs/quick/): a few minutes on 2 cores
 #   --build     build folder with bin/ebnn and the plugins (default:
@@ -18,11 +18,12 @@
 #   --only      comma list of steps: fig13,fig15,fig17,fig15-delta-max,xavier,
 #               tables (default: all). xavier includes the generalization
 #               tests (evaluation.conditions of xavier-static.json)
+#   --no-plots  tables only (tests/paper compares them with the committed ones)
 set -euo pipefail
 invocation="examples/paper/reproduce.sh $*"
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/../.." && pwd)
-mode=full build=${EBNN_BUILD:-$repo/build} runs="" results="" threads=2 seeds="" only="fig13,fig15,fig17,fig15-delta-max,xavier,tables"
+mode=full build=${EBNN_BUILD:-$repo/build} runs="" results="" threads=2 seeds="" plots=1 only="fig13,fig15,fig17,fig15-delta-max,xavier,tables"
 while [[ $# -gt 0 ]]; do
     case $1 in
         --quick) mode=quick ;;
@@ -32,6 +33,7 @@ while [[ $# -gt 0 ]]; do
         --threads) threads=$2; shift ;;
         --only) only=$2; shift ;;
         --seeds) seeds=$2; shift ;;
+        --no-plots) plots=0 ;;
         -h|--help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
         *) echo "reproduce.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     esac
@@ -60,7 +62,7 @@ if want xavier; then
 fi
 if want tables; then
     "$here/summarize.sh" "$runs" "$results"
-    "$here/plot.sh" "$results" "[$mode]" || true
+    (( plots )) && { "$here/plot.sh" "$results" "[$mode]" || true; }
     {
         echo "mode: $mode"
         echo "command: $invocation"
