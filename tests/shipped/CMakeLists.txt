@@ -16,3 +16,7 @@ add_test(NAME "cli: a missing plugin folder is named" COMMAND ebnn --plugin-path
 set_tests_properties("cli: a missing plugin folder is named" PROPERTIES PASS_REGULAR_EXPRESSION "/nonexistent/dir")
 add_test(NAME "cli: unknown subcommand fails" COMMAND ebnn frobnicate)
 set_tests_properties("cli: unknown subcommand fails" PROPERTIES WILL_FAIL TRUE)
+
+# Each shipped plugin links libebnn_api and no other ebnn library.
+add_test(NAME "shipped plugins need only the api library"
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/plugins_need_only_api.sh" "${EBNN_PLUGIN_OUTPUT_DIR}")

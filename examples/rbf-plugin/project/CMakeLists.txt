@@ -5,7 +5,8 @@
 cmake_minimum_required(VERSION 3.25)
 project(ebnn_rbf_plugin VERSION 0.1.0 LANGUAGES CXX)
 
-find_package(ebnn 0.1 CONFIG REQUIRED)
+# A plugin needs the api library alone (the interfaces it implements).
+find_package(ebnn 0.1 CONFIG REQUIRED COMPONENTS api)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
