@@ -20,3 +20,18 @@ if(EBNN_BUILD_TESTS)
   set_tests_properties(bench_bad_cases PROPERTIES
     PASS_REGULAR_EXPRESSION "bad-cases.json: /nets/0: missing \"hidden\"|/nets/0/input: expected a positive integer")
 endif()
+
+# ebnn-slopes-bench: Eq. 7 slope computation (rl::td_slopes) on recorded
+# episodes of simworld and xavier; bench/compare_slopes.py compares two builds.
+add_executable(ebnn-slopes-bench slopes_bench.cpp)
+target_link_libraries(ebnn-slopes-bench PRIVATE ebnn::rl ebnn::host CLI11::CLI11 fmt::fmt)
+set_target_properties(ebnn-slopes-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+foreach(plugin IN ITEMS ebnn-mlp ebnn-nearest ebnn-simworld ebnn-xavier)
+  if(TARGET ${plugin})
+    add_dependencies(ebnn-slopes-bench ${plugin})
+  endif()
+endforeach()
+if(EBNN_BUILD_TESTS)
+  add_test(NAME bench_slopes_smoke
+    COMMAND ebnn-slopes-bench --seconds 0.001 --episodes 2 --filter simworld/mlp/)
+endif()

@@ -1,0 +1,56 @@
+#!/usr/bin/env python3
+"""Compare two builds of ebnn-slopes-bench in one session.
+
+Runs OLD and NEW alternately (ABBA order, so drifts of the machine hit both
+alike) for --rounds rounds, and prints per cell the median time per step of
+each side and the median and range of the per-round ratios NEW / OLD
+(above 1: NEW is slower).
+
+    python3 bench/compare_slopes.py OLD_BINARY NEW_BINARY [--rounds 6] [--seconds 0.5]
+"""
+import argparse
+import csv
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+
+def run(binary, seconds, extra, out):
+    subprocess.run([binary, "--seconds", str(seconds), "--csv", out, *extra], check=True,
+                   stdout=subprocess.DEVNULL)
+    with open(out, newline="") as f:
+        return {(r["world"], r["q"], r["op"]): float(r["ns_per_step"]) for r in csv.DictReader(f)}
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("old")
+    p.add_argument("new")
+    p.add_argument("--rounds", type=int, default=6)
+    p.add_argument("--seconds", type=float, default=0.5)
+    p.add_argument("--filter", default="")
+    a = p.parse_args()
+    extra = ["--filter", a.filter] if a.filter else []
+    old, new = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "rows.csv")
+        for i in range(a.rounds):
+            order = [("old", a.old), ("new", a.new)] if i % 2 == 0 else [("new", a.new), ("old", a.old)]
+            for side, binary in order:
+                (old if side == "old" else new).append(run(binary, a.seconds, extra, out))
+            print(f"round {i + 1}/{a.rounds} done", file=sys.stderr)
+    print(f"{'cell':<30} {'old ns/step':>12} {'new ns/step':>12} {'new/old':>8} {'min':>6} {'max':>6}")
+    ratios_all = []
+    for cell in old[0]:
+        ratios = [n[cell] / o[cell] for o, n in zip(old, new)]
+        ratios_all.append(statistics.median(ratios))
+        print(f"{'/'.join(cell):<30} {statistics.median(o[cell] for o in old):12.1f} "
+              f"{statistics.median(n[cell] for n in new):12.1f} {statistics.median(ratios):8.3f} "
+              f"{min(ratios):6.3f} {max(ratios):6.3f}")
+    print(f"geometric mean of the median ratios: {statistics.geometric_mean(ratios_all):.3f}")
+
+
+if __name__ == "__main__":
+    main()
