@@ -11,17 +11,12 @@
 #include <cstring>
 #include <string>
 
+#include "ebnn/hash.hpp"
 #include "ebnn/model_file.hpp"
 #include "ebnn/registry.hpp"
 #include "fuzz_support.hpp"
 
 namespace {
-
-std::uint64_t fnv1a(std::string_view bytes) {  // as in core/src/model_file.cpp
-    std::uint64_t h = 0xCBF29CE484222325ull;
-    for (unsigned char c : bytes) h = (h ^ c) * 0x100000001B3ull;
-    return h;
-}
 
 /// Bigger models are refused by their plugins or are too slow to probe.
 constexpr ebnn::Index kMaxProbedSize = 1 << 16;
@@ -43,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::string bytes(ebnn::fuzz::as_text(data, size));
     if (bytes.size() >= sizeof(std::uint64_t)) {
         const std::size_t body = bytes.size() - sizeof(std::uint64_t);
-        const std::uint64_t checksum = fnv1a(std::string_view(bytes).substr(0, body));
+        const std::uint64_t checksum = ebnn::fnv1a(std::string_view(bytes).substr(0, body));
         std::memcpy(bytes.data() + body, &checksum, sizeof checksum);
     }
     const auto file = ebnn::fuzz::write_scratch("model.ebnnmodel", bytes);

@@ -4,6 +4,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "ebnn/hash.hpp"
+
 namespace ebnn {
 namespace {
 
@@ -21,9 +23,7 @@ std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); 
 }  // namespace
 
 std::uint64_t derive_seed(std::uint64_t root, std::string_view name) {
-    std::uint64_t h = 0xCBF29CE484222325ull;  // FNV-1a of the stream name
-    for (unsigned char c : name) h = (h ^ c) * 0x100000001B3ull;
-    std::uint64_t state = root ^ h;
+    std::uint64_t state = root ^ fnv1a(name);
     splitmix64(state);
     return splitmix64(state);
 }

@@ -8,18 +8,13 @@
 #include "ebnn/binary_io.hpp"
 #include "ebnn/error.hpp"
 #include "ebnn/files.hpp"
+#include "ebnn/hash.hpp"
 #include "ebnn/registry.hpp"
 
 namespace ebnn {
 namespace {
 
 constexpr char kMagic[8] = {'E', 'B', 'N', 'N', 'M', 'O', 'D', 'L'};
-
-std::uint64_t fnv1a(std::string_view bytes) {
-    std::uint64_t h = 0xCBF29CE484222325ull;
-    for (unsigned char c : bytes) h = (h ^ c) * 0x100000001B3ull;
-    return h;
-}
 
 template <class T>
 T take(std::string_view& bytes, const std::string& file, const char* what) {
