@@ -2,10 +2,11 @@
 #
 # Builds the plugin library ebnn-<name>.so with the flags every plugin needs:
 # hidden visibility (only ebnn_plugin_entry is exported), position-independent
-# code, linked to ebnn::api alone. SCHEMA embeds the JSON Schema file as the string
-# constant `ebnn_plugin_schema::text` in the generated header
-# <ebnn_plugin_schema.hpp>, so the exported schema and the shipped file can
-# never differ. The generated header <ebnn_plugin_version.hpp> holds
+# code, linked to ebnn::api alone. SCHEMA (kept beside the plugin's sources)
+# embeds the JSON Schema file as the string constant `ebnn_plugin_schema::text`
+# in the generated header <ebnn_plugin_schema.hpp>, so the exported schema and
+# the shipped file can never differ; unless NO_INSTALL, the file is installed
+# for readers as <datadir>/ebnn/schemas/plugins/<name>.schema.json. The generated header <ebnn_plugin_version.hpp> holds
 # `ebnn_plugin_build::version`: VERSION (default: the project's version) plus
 # `git describe --dirty` of the plugin's sources, refreshed at every build;
 # pass it as the plugin's version, so a changed plugin never claims an old
@@ -23,6 +24,37 @@ function(ebnn_build_version target)
             -P "${_EBNN_WRITE_BUILD_VERSION}"
     BYPRODUCTS "${ARG_OUTPUT}"
     COMMENT "" VERBATIM)
+endfunction()
+
+# ebnn_embed_text(<file> OUTPUT <header> NAMESPACE <ns> [CREATOR <what>]): writes
+# <header> holding `inline constexpr const char* <ns>::text`, the contents of
+# <file> (a JSON Schema, say), so a library carries the file it needs and
+# finds it wherever it is installed. Rewritten when <file> changes.
+function(ebnn_embed_text file)
+  cmake_parse_arguments(ARG "" "OUTPUT;NAMESPACE;CREATOR" "" ${ARGN})
+  if(NOT ARG_OUTPUT OR NOT ARG_NAMESPACE)
+    message(FATAL_ERROR "ebnn_embed_text: OUTPUT and NAMESPACE are required")
+  endif()
+  if(NOT ARG_CREATOR)
+    set(ARG_CREATOR ebnn_embed_text)
+  endif()
+  get_filename_component(path "${file}" ABSOLUTE)
+  file(READ "${path}" embedded_text)
+  # The text goes into a raw string literal, which its closing sequence would end.
+  if(embedded_text MATCHES "\\)ebnn_text\"")
+    message(FATAL_ERROR "ebnn_embed_text: ${path} contains the sequence )ebnn_text\"")
+  endif()
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${path}")
+  set(namespace "${ARG_NAMESPACE}")
+  set(creator "${ARG_CREATOR}")
+  # @ONLY and one substitution pass: the text itself is copied verbatim.
+  file(CONFIGURE OUTPUT "${ARG_OUTPUT}" CONTENT
+"#pragma once
+// Generated from @path@ by @creator@; do not edit.
+namespace @namespace@ {
+inline constexpr const char* text = R\"ebnn_text(@embedded_text@)ebnn_text\";
+}
+" @ONLY)
 endfunction()
 
 function(ebnn_add_plugin)
@@ -61,21 +93,20 @@ function(ebnn_add_plugin)
   add_dependencies(${target} ${target}-version)
   target_include_directories(${target} PRIVATE "${gen_dir}")
   if(ARG_SCHEMA)
-    get_filename_component(schema_path "${ARG_SCHEMA}" ABSOLUTE)
-    file(READ "${schema_path}" EBNN_SCHEMA_TEXT)
-    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${schema_path}")
-    file(CONFIGURE OUTPUT "${gen_dir}/ebnn_plugin_schema.hpp" CONTENT
-"#pragma once
-// Generated from ${schema_path} by ebnn_add_plugin; do not edit.
-namespace ebnn_plugin_schema {
-inline constexpr const char* text = R\"ebnn_schema(${EBNN_SCHEMA_TEXT})ebnn_schema\";
-}
-" @ONLY)
+    ebnn_embed_text("${ARG_SCHEMA}" OUTPUT "${gen_dir}/ebnn_plugin_schema.hpp"
+      NAMESPACE ebnn_plugin_schema CREATOR ebnn_add_plugin)
   endif()
   if(NOT ARG_NO_INSTALL)
     if(NOT DEFINED EBNN_INSTALL_PLUGIN_DIR)
       set(EBNN_INSTALL_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/ebnn/plugins")
     endif()
     install(TARGETS ${target} LIBRARY DESTINATION "${EBNN_INSTALL_PLUGIN_DIR}")
+    if(ARG_SCHEMA)
+      if(NOT DEFINED EBNN_INSTALL_SCHEMA_DIR)
+        set(EBNN_INSTALL_SCHEMA_DIR "${CMAKE_INSTALL_DATADIR}/ebnn/schemas")
+      endif()
+      install(FILES "${ARG_SCHEMA}" DESTINATION "${EBNN_INSTALL_SCHEMA_DIR}/plugins"
+        RENAME "${ARG_NAME}.schema.json")
+    endif()
   endif()
 endfunction()

@@ -1,6 +1,6 @@
 ebnn_add_plugin(NAME simworld
   SOURCES plugin.cpp params.cpp simworld.cpp
-  SCHEMA "${PROJECT_SOURCE_DIR}/schemas/plugins/simworld.schema.json")
+  SCHEMA simworld.schema.json)
 
 # simworld-probe: success rate and episode length of a random and a
 # hand-written heading-to-goal policy (the numbers quoted in the docs).

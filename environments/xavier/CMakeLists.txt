@@ -1,7 +1,7 @@
 set(XAVIER_WORLD_SOURCES params.cpp room.cpp sensors.cpp xavier.cpp)
 ebnn_add_plugin(NAME xavier
   SOURCES plugin.cpp ${XAVIER_WORLD_SOURCES}
-  SCHEMA "${PROJECT_SOURCE_DIR}/schemas/plugins/xavier.schema.json")
+  SCHEMA xavier.schema.json)
 
 # xavier-probe: success rates of a random and a camera-servo policy.
 add_executable(xavier-probe probe.cpp params.cpp)

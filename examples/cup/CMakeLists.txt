@@ -7,6 +7,11 @@ add_library(ebnn::cup ALIAS ebnn_cup)
 target_include_directories(ebnn_cup PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_link_libraries(ebnn_cup PUBLIC ebnn::ebl ebnn::host ebnn::testing PRIVATE fmt::fmt)
 target_compile_definitions(ebnn_cup PUBLIC EBNN_CUP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# The config schema belongs to the example; the library carries it
+# (<cup_schema.hpp>), so ebnn-cup needs no schema folder wherever it runs.
+ebnn_embed_text(cup.schema.json OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/generated/cup_schema.hpp"
+  NAMESPACE ebnn::cup::schema_file)
+target_include_directories(ebnn_cup PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 
 add_executable(ebnn-cup app/main.cpp)
 target_link_libraries(ebnn-cup PRIVATE ebnn::cup CLI11::CLI11 fmt::fmt)

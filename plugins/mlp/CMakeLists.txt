@@ -12,4 +12,4 @@ target_include_directories(ebnn_mlp_objects INTERFACE "${CMAKE_CURRENT_SOURCE_DI
 
 ebnn_add_plugin(NAME mlp
   SOURCES plugin.cpp $<TARGET_OBJECTS:ebnn_mlp_objects>
-  SCHEMA ${PROJECT_SOURCE_DIR}/schemas/plugins/mlp.schema.json)
+  SCHEMA mlp.schema.json)

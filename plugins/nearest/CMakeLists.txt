@@ -1,3 +1,3 @@
 ebnn_add_plugin(NAME nearest
   SOURCES plugin.cpp nearest_model.cpp nearest_state.cpp
-  SCHEMA "${PROJECT_SOURCE_DIR}/schemas/plugins/nearest.schema.json")
+  SCHEMA nearest.schema.json)

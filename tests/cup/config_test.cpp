@@ -1,4 +1,4 @@
-// examples/cup configs against schemas/cup.schema.json.
+// examples/cup configs against examples/cup/cup.schema.json.
 #include <catch2/catch.hpp>
 
 #include "cup/config.hpp"

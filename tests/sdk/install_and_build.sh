@@ -39,7 +39,11 @@ done
 [[ -f "$prefix/include/ebnn/approximator.hpp" && -f "$prefix/include/ebnn/version.hpp" ]] || fail "headers missing"
 [[ -x "$prefix/bin/ebnn" ]] || fail "bin/ebnn missing"
 ls "$libdir/ebnn/plugins/"ebnn-*.so >/dev/null 2>&1 || fail "no plugins installed in $libdir/ebnn/plugins"
-ls "$prefix/share/ebnn/schemas/"*.json >/dev/null 2>&1 || fail "no schemas installed in $prefix/share/ebnn/schemas"
+[[ -f "$prefix/share/ebnn/schemas/experiment.schema.json" ]] || fail "experiment.schema.json not installed in $prefix/share/ebnn/schemas"
+for plugin in "$libdir/ebnn/plugins/"ebnn-*.so; do  # each plugin's schema, for its users to read
+    name=$(basename "$plugin" .so); name=${name#ebnn-}
+    [[ -f "$prefix/share/ebnn/schemas/plugins/$name.schema.json" ]] || fail "schema of plugin $name not installed in $prefix/share/ebnn/schemas/plugins"
+done
 readelf -d "$prefix/bin/ebnn" | grep -q 'R.*PATH.*\$ORIGIN/\.\./' || fail "bin/ebnn has no \$ORIGIN-relative RPATH"
 
 step "installed ebnn finds the installed plugins, and nothing of the build tree"

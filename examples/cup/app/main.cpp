@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     std::string output;
     std::string rules;
     auto add_common = [&](CLI::App* cmd, bool with_output) {
-        cmd->add_option("--config", config_file, "JSON config (schemas/cup.schema.json)")->capture_default_str();
+        cmd->add_option("--config", config_file, "JSON config (examples/cup/cup.schema.json)")->capture_default_str();
         if (with_output) cmd->add_option("--output", output, "Results folder (overrides output_dir)");
     };
     auto* ebl = app.add_subcommand("ebl", "Symbolic EBL on the Fig. 1(a) examples: explain, analyze, refine");

@@ -6,12 +6,14 @@
 #include "ebnn/error.hpp"
 #include "ebnn/json_schema.hpp"
 
+#include <cup_schema.hpp>
+
 namespace ebnn::cup {
 
 namespace fs = std::filesystem;
 
 const nlohmann::json& config_schema() {
-    static const nlohmann::json schema = load_json_file(schema_dir() / "cup.schema.json");
+    static const nlohmann::json schema = parse_json(schema_file::text, "cup.schema.json");
     return schema;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // The tutorial's configuration (examples/cup/cup.json), validated against
-// schemas/cup.schema.json with its defaults filled in. Network parameter
+// examples/cup/cup.schema.json with its defaults filled in. Network parameter
 // blocks are passed to the approximator plugin, which validates them
 // against its own schema.
 #include <cstdint>
@@ -64,7 +64,7 @@ CupConfig parse_config(const nlohmann::json& config, const std::filesystem::path
 /// parse_config of a file (paths relative to the file's folder).
 CupConfig load_config(const std::filesystem::path& file);
 
-/// schemas/cup.schema.json as JSON.
+/// examples/cup/cup.schema.json as JSON (embedded in the library at build time).
 const nlohmann::json& config_schema();
 
 }  // namespace ebnn::cup
