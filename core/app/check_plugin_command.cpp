@@ -60,6 +60,9 @@ const CommandRegistration registration{"check-plugin", [](CLI::App& app, const G
     cmd->add_option("--fd-tolerance", args->options.fd_tolerance,
                     "Max scale-aware error of the Jacobian against finite differences")
         ->capture_default_str();
+    cmd->add_option("--check", args->options.only,
+                    "Run only the check of this name (as the report names it); repeatable")
+        ->type_name("NAME");
     return std::function<int()>([args, &global] {
         args->options.params = parse_params(args->params);
         PluginRegistry registry(global.plugin_path);
@@ -73,6 +76,7 @@ const CommandRegistration registration{"check-plugin", [](CLI::App& app, const G
             options.threads = args->options.threads;
             options.race_seconds = args->options.race_seconds;
             options.episodes = args->episodes;
+            options.only = args->options.only;
             report = check_environment_plugin(registry, args->plugin, options);
         } else {
             report = check_approximator_plugin(registry, args->plugin, args->options);

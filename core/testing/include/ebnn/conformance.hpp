@@ -3,7 +3,7 @@
 // that `ebnn check-plugin` and the test suite run exactly the same code.
 //
 // Each check catches its own exceptions and records PASS/FAIL with what it
-// measured; a failing check never stops the others (later checks that need a
+// measured; a failing check never stops the others (checks that need a
 // working object are reported as failed with the reason).
 #include <cstdint>
 #include <filesystem>
@@ -47,6 +47,11 @@ struct ConformanceOptions {
     Index slope_examples = 6;
     /// Folder for scratch model files; empty: a fresh folder under temp.
     std::filesystem::path scratch_dir;
+    /// Run only the checks of these names (conformance_check_names()), in
+    /// their usual order; empty: all. An unknown name is a ConfigError. A
+    /// check run alone tests what it tests in the full run: each builds its
+    /// own fixtures, or reads shared ones that no check changes.
+    std::vector<std::string> only;
 };
 
 struct CheckResult {

@@ -28,6 +28,9 @@ struct EnvironmentConformanceOptions {
     /// Threads of the thread-independence check, and the minimum time they run.
     int threads = 4;
     double race_seconds = 0.3;
+    /// Run only the checks of these names (environment_check_names()), in
+    /// their usual order; empty: all. An unknown name is a ConfigError.
+    std::vector<std::string> only;
 };
 
 /// Run every check on environment plugin `name_or_path` (a plugin name on
