@@ -1,6 +1,6 @@
-// `ebnn run CONFIG.json`: run an EBNN reinforcement-learning experiment
+// `ebnn run CONFIG.json`: read the config into a validated plan
 // (environment, domain theory, Q approximator, arbitration, learner, seeds,
-// variants) and write its run folder.
+// variants), then run it and write its run folder. `--check` stops after the plan.
 #include <iostream>
 #include <memory>
 
@@ -40,16 +40,16 @@ const CommandRegistration registration{"run", [](CLI::App& app, const GlobalOpti
     cmd->add_flag("--check", args->check, "Only validate the config (and its plugins) and print it resolved");
     return std::function<int()>([args, &global] {
         PluginRegistry registry(global.plugin_path);
-        const auto config = experiment::load_experiment(args->config, registry);
+        const auto plan = experiment::load_experiment(args->config, registry);
         if (args->check) {
-            std::cout << config.resolved.dump(2) << "\n"
+            std::cout << plan.resolved.dump(2) << "\n"
                       << fmt::format("{}: valid; {} variant(s), environment with {} observations and {} actions\n",
-                                     args->config, config.variants.size(), config.observation_dim,
-                                     config.action_count);
+                                     args->config, plan.variants.size(), plan.observation_dim,
+                                     plan.action_count);
             return 0;
         }
         experiment::RunOptions options;
-        options.out_dir = args->out.empty() ? std::filesystem::path("runs") / config.name : std::filesystem::path(args->out);
+        options.out_dir = args->out.empty() ? std::filesystem::path("runs") / plan.name : std::filesystem::path(args->out);
         options.threads = args->threads;
         options.seeds = args->seeds;
         if (!args->quiet)
@@ -61,13 +61,13 @@ const CommandRegistration registration{"run", [](CLI::App& app, const GlobalOpti
                                  e.test_mean_steps, e.mean_alpha, e.seconds)
                           << std::flush;
             };
-        const auto seeds = options.seeds.empty() ? config.seeds : options.seeds;
+        const auto seeds = options.seeds.empty() ? plan.seeds : options.seeds;
         if (!args->quiet)
-            std::cout << fmt::format("{}: {} variant(s) x {} seed(s), {} thread(s); writing {}\n", config.name,
-                                     config.variants.size(), seeds.size(),
-                                     options.threads > 0 ? options.threads : config.threads,
+            std::cout << fmt::format("{}: {} variant(s) x {} seed(s), {} thread(s); writing {}\n", plan.name,
+                                     plan.variants.size(), seeds.size(),
+                                     options.threads > 0 ? options.threads : plan.threads,
                                      options.out_dir.string());
-        const auto result = experiment::run_experiment(config, registry, options);
+        const auto result = experiment::run_experiment(plan, registry, options);
         std::cout << experiment::format_summary(result.summary);
         std::cout << "results: " << options.out_dir.string() << "\n";
         return 0;

@@ -11,7 +11,6 @@
 #include "ebnn/experiment/config.hpp"
 #include "ebnn/experiment/domain_theory_store.hpp"
 #include "ebnn/error.hpp"
-#include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
 
 namespace ebnn::app {
@@ -38,23 +37,26 @@ const CommandRegistration registration{"train-domain-theory", [](CLI::App& app, 
     cmd->add_option("--variant", args->variant, "Variant whose domain_theory block to use (default: the first)");
     return std::function<int()>([args, &global] {
         PluginRegistry registry(global.plugin_path);
-        const auto config = experiment::load_experiment(args->config, registry);
-        const experiment::Variant* variant = &config.variants.front();
+        const auto plan = experiment::load_experiment(args->config, registry);
+        const experiment::VariantPlan* variant = &plan.variants.front();
         if (!args->variant.empty()) {
             variant = nullptr;
-            for (const auto& v : config.variants)
+            for (const auto& v : plan.variants)
                 if (v.name == args->variant) variant = &v;
             if (!variant) throw ebnn::ConfigError(args->config + ": no variant named '" + args->variant + "'");
         }
-        const auto& c = variant->config;
-        const auto& dt = c["domain_theory"];
-        if (!dt["path"].get<std::string>().empty())
+        const auto& dt = variant->domain_theory;
+        if (dt.source == experiment::DomainTheoryPlan::Source::saved)
             throw ebnn::ConfigError(args->config + ": " + variant->origin.at("domain_theory") +
-                              "/path: this domain theory is loaded, not trained");
-        const auto s = experiment::DomainTheorySettings::from_config(c, args->seed);
+                                    "/path: this domain theory is loaded, not trained");
+        if (dt.source == experiment::DomainTheoryPlan::Source::none)
+            throw ebnn::ConfigError(args->config + ": " + variant->origin.at("arbitration") +
+                                    "/policy: variant '" + variant->name +
+                                    "' learns by induction alone; it has no domain theory to train");
+        const auto s = dt.for_run(args->seed);
         const auto trained = experiment::train_domain_theory(s, registry, args->out);
         std::cout << fmt::format("trained {} action models ({} '{}', {} examples each): test RMS {:.5f}\n",
-                                 config.action_count, "approximator", s.plugin, s.examples_per_action,
+                                 plan.action_count, "approximator", s.plugin, s.examples_per_action,
                                  trained.test_rms);
         std::cout << "saved to " << args->out << "\n";
         return 0;

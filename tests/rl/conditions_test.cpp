@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "ebnn/error.hpp"
+#include "ebnn/experiment/config.hpp"
 #include "ebnn/experiment/runner.hpp"
 #include "ebnn/registry.hpp"
 #include "rl_test_support.hpp"
@@ -90,10 +91,10 @@ TEST_CASE("variants inherit the base conditions unless they give their own") {
     PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
     const auto config = experiment::load_experiment(file, registry);
     REQUIRE(config.variants.size() == 3);
-    CHECK(config.variants[0].config["evaluation"]["conditions"].size() == 1);
-    CHECK(config.variants[1].config["evaluation"]["conditions"].size() == 2);
-    CHECK(config.variants[2].config["evaluation"]["conditions"].size() == 1);
-    CHECK(config.variants[2].config["evaluation"]["test_starts"] == 7);
+    CHECK(config.variants[0].evaluation.conditions.size() == 1);
+    CHECK(config.variants[1].evaluation.conditions.size() == 2);
+    CHECK(config.variants[2].evaluation.conditions.size() == 1);
+    CHECK(config.variants[2].evaluation.test_starts == 7);
 }
 
 TEST_CASE("a run with conditions writes one row per (variant, seed, condition), the same for 1 and 2 threads") {

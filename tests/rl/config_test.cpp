@@ -51,11 +51,11 @@ TEST_CASE("a valid config resolves with every default filled in") {
     CHECK(c.observation_dim == 1);
     CHECK(c.action_count == 2);
     REQUIRE(c.variants.size() == 2);
-    CHECK(c.variants[0].config["learner"]["gamma"] == 0.9);
-    CHECK(c.variants[0].config["learner"]["lambda"] == 0.7);
-    CHECK(c.variants[0].config["learner"]["episodes"] == 3);
-    CHECK(c.variants[0].config["q_function"]["params"]["bias"] == 0.5);
-    CHECK(c.variants[0].config["domain_theory"]["params"]["bias"] == 0.0);  // plugin default filled
+    CHECK(c.variants[0].learner.td.gamma == 0.9);
+    CHECK(c.variants[0].learner.td.lambda == 0.7);
+    CHECK(c.variants[0].episodes == 3);
+    CHECK(c.variants[0].q_function.params["bias"] == 0.5);
+    CHECK(c.variants[0].domain_theory.training.params["bias"] == 0.0);  // plugin default filled
     CHECK(c.variants[0].uses_domain_theory());
     CHECK_FALSE(c.variants[1].uses_domain_theory());
     CHECK(c.variants[1].origin.at("arbitration") == "/variants/1/arbitration");

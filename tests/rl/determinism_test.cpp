@@ -1,6 +1,7 @@
 // Same seed, same results, whatever the thread count.
 #include <catch2/catch.hpp>
 
+#include "ebnn/experiment/config.hpp"
 #include "ebnn/experiment/runner.hpp"
 #include "ebnn/registry.hpp"
 #include "rl_test_support.hpp"

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "ebnn/experiment/domain_theory_store.hpp"
+#include "ebnn/experiment/config.hpp"
 #include "ebnn/experiment/runner.hpp"
 #include "ebnn/registry.hpp"
 #include "rl_test_support.hpp"

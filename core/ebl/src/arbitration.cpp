@@ -32,6 +32,20 @@ double PureInduction::alpha(double) const { return 0.0; }
 
 std::string PureInduction::describe() const { return "induction(alpha=0)"; }
 
+std::unique_ptr<ArbitrationPolicy> make_arbitration(const ArbitrationSettings& settings, const std::string& context) {
+    try {
+        switch (settings.policy) {
+            case ArbitrationSettings::Policy::lob_star: return std::make_unique<LobStar>(settings.delta_max);
+            case ArbitrationSettings::Policy::static_alpha: return std::make_unique<StaticAlpha>(settings.alpha);
+            case ArbitrationSettings::Policy::induction: return std::make_unique<PureInduction>();
+        }
+    } catch (const ConfigError& e) {
+        if (std::string_view(e.what()).starts_with(context)) throw;
+        throw ConfigError(context + ": " + e.what());
+    }
+    throw ConfigError(context + ": unknown arbitration policy");
+}
+
 std::unique_ptr<ArbitrationPolicy> make_arbitration(const nlohmann::json& config,
                                                     const std::string& context) {
     auto number = [&](const char* key) {
@@ -42,17 +56,15 @@ std::unique_ptr<ArbitrationPolicy> make_arbitration(const nlohmann::json& config
     if (!config.is_object() || !config.contains("policy") || !config["policy"].is_string())
         throw ConfigError(context + ": at /policy: expected one of \"lob*\", \"static\", \"induction\"");
     const auto policy = config["policy"].get<std::string>();
-    try {
-        if (policy == "lob*") return std::make_unique<LobStar>(number("delta_max"));
-        if (policy == "static") return std::make_unique<StaticAlpha>(number("alpha"));
-        if (policy == "induction") return std::make_unique<PureInduction>();
-    } catch (const ConfigError& e) {
-        if (std::string_view(e.what()).starts_with(context)) throw;
-        throw ConfigError(context + ": " + e.what());
-    }
-    throw ConfigError(fmt::format("{}: at /policy: expected one of \"lob*\", \"static\", "
-                                  "\"induction\", got \"{}\"",
-                                  context, policy));
+    ArbitrationSettings s;
+    if (policy == "lob*") s = {ArbitrationSettings::Policy::lob_star, number("delta_max"), 0.0};
+    else if (policy == "static") s = {ArbitrationSettings::Policy::static_alpha, 0.0, number("alpha")};
+    else if (policy == "induction") s = {ArbitrationSettings::Policy::induction, 0.0, 0.0};
+    else
+        throw ConfigError(fmt::format("{}: at /policy: expected one of \"lob*\", \"static\", "
+                                      "\"induction\", got \"{}\"",
+                                      context, policy));
+    return make_arbitration(s, context);
 }
 
 }  // namespace ebnn

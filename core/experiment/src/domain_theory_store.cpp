@@ -14,6 +14,7 @@
 
 #include "ebnn/error.hpp"
 #include "ebnn/files.hpp"
+#include "ebnn/hash.hpp"
 #include "ebnn/json_schema.hpp"
 #include "ebnn/model_file.hpp"
 #include "ebnn/random.hpp"
@@ -29,21 +30,6 @@ using nlohmann::json;
 namespace {
 
 std::string model_file_name(int action) { return fmt::format("action-{}.ebnnmodel", action); }
-
-std::uint64_t fnv1a(std::string_view bytes) {
-    std::uint64_t h = 0xCBF29CE484222325ull;
-    for (unsigned char c : bytes) h = (h ^ c) * 0x100000001B3ull;
-    return h;
-}
-
-ApproximatorSpec action_model_spec(const DomainTheorySettings& s, Index obs_dim, int action) {
-    ApproximatorSpec spec;
-    spec.input_dim = obs_dim;
-    spec.output_dim = obs_dim + 1;
-    spec.params = s.params;
-    spec.seed = derive_seed(s.seed, fmt::format("action_model/{}", action));
-    return spec;
-}
 
 constexpr const char* kLockName = ".ebnn-write.lock";
 
@@ -104,19 +90,13 @@ bool is_plain_file_name(const std::string& name) {
 
 }  // namespace
 
-DomainTheorySettings DomainTheorySettings::from_config(const json& config, std::uint64_t run_seed) {
-    const json& dt = config.at("domain_theory");
-    DomainTheorySettings s;
-    s.env_plugin = config.at("environment").at("plugin").get<std::string>();
-    s.env_params = config.at("environment").at("params");
-    s.plugin = dt.at("plugin").get<std::string>();
-    s.params = dt.at("params");
-    s.examples_per_action = dt.at("examples_per_action").get<int>();
-    s.test_examples_per_action = dt.at("test_examples_per_action").get<int>();
-    s.walk_length = dt.at("walk_length").get<int>();
-    s.payoff_scale = dt.at("payoff_scale").get<double>();
-    s.seed = derive_seed(run_seed, "domain_theory");
-    return s;
+ApproximatorSpec action_model_spec(const DomainTheorySettings& s, Index obs_dim, int action) {
+    ApproximatorSpec spec;
+    spec.input_dim = obs_dim;
+    spec.output_dim = obs_dim + 1;
+    spec.params = s.params;
+    spec.seed = derive_seed(s.seed, fmt::format("action_model/{}", action));
+    return spec;
 }
 
 json DomainTheorySettings::to_json() const {
@@ -149,7 +129,7 @@ std::string DomainTheorySettings::key(const json& code_versions) const {
 
 namespace {
 
-DomainTheory train_into(const DomainTheorySettings& s, const json& versions, PluginRegistry& registry,
+StoredActionModels train_into(const DomainTheorySettings& s, const json& versions, PluginRegistry& registry,
                         const fs::path& dir) {
     const auto env = registry.create_environment(s.env_plugin, s.env_params, "domain theory");
     const Index n = env->observation_dim();
@@ -162,7 +142,7 @@ DomainTheory train_into(const DomainTheorySettings& s, const json& versions, Plu
         return registry.create_approximator(s.plugin, action_model_spec(s, n, a), "domain theory");
     });
     std::vector<std::shared_ptr<const DifferentiableModel>> frozen(models.begin(), models.end());
-    DomainTheory dt;
+    StoredActionModels dt;
     dt.models = std::make_shared<rl::ActionModels>(frozen, n, s.payoff_scale);
     const auto test_error = rl::action_model_error(*dt.models, test);
     const auto train_error = rl::action_model_error(*dt.models, train);
@@ -207,7 +187,7 @@ DomainTheory train_into(const DomainTheorySettings& s, const json& versions, Plu
 
 }  // namespace
 
-DomainTheory train_domain_theory(const DomainTheorySettings& s, PluginRegistry& registry, const fs::path& dir) {
+StoredActionModels train_domain_theory(const DomainTheorySettings& s, PluginRegistry& registry, const fs::path& dir) {
     const json versions = s.code_versions(registry);
     const FolderLock lock(dir);
     return train_into(s, versions, registry, dir);
@@ -335,9 +315,9 @@ namespace {
 /// load_domain_theory, building the models with `plugin` (the cache: the
 /// config's own reference, which may be a path) or, if empty, with the
 /// manifest's bare name on the search path.
-DomainTheory load_checked(const fs::path& dir, PluginRegistry& registry, const DomainTheoryExpectation& expected,
+StoredActionModels load_checked(const fs::path& dir, PluginRegistry& registry, const DomainTheoryExpectation& expected,
                           const std::string& context, const std::string& plugin) {
-    DomainTheory dt;
+    StoredActionModels dt;
     dt.manifest = read_domain_theory_manifest(dir, expected, context);
     const auto n = static_cast<Index>(dt.manifest["observation_dim"].get<long long>());
     std::vector<std::shared_ptr<const DifferentiableModel>> models;
@@ -364,7 +344,7 @@ DomainTheory load_checked(const fs::path& dir, PluginRegistry& registry, const D
 
 }  // namespace
 
-DomainTheory load_domain_theory(const fs::path& dir, PluginRegistry& registry,
+StoredActionModels load_domain_theory(const fs::path& dir, PluginRegistry& registry,
                                 const DomainTheoryExpectation& expected, const std::string& context) {
     return load_checked(dir, registry, expected, context, "");
 }
@@ -372,7 +352,7 @@ DomainTheory load_domain_theory(const fs::path& dir, PluginRegistry& registry,
 DomainTheoryCache::DomainTheoryCache(fs::path root, PluginRegistry& registry)
     : root_(std::move(root)), registry_(registry) {}
 
-DomainTheory DomainTheoryCache::get(const DomainTheorySettings& settings) {
+StoredActionModels DomainTheoryCache::get(const DomainTheorySettings& settings) {
     const json versions = settings.code_versions(registry_);
     const std::string key = settings.key(versions);
     std::shared_ptr<Entry> entry;
@@ -384,13 +364,13 @@ DomainTheory DomainTheoryCache::get(const DomainTheorySettings& settings) {
     }
     std::lock_guard lock(entry->mutex);
     if (entry->value) {
-        DomainTheory copy = *entry->value;
+        StoredActionModels copy = *entry->value;
         copy.trained_now = false;
         return copy;
     }
     const fs::path dir = root_ / key;
     const FolderLock folder_lock(dir);  // another process may be training this very key
-    DomainTheory dt;
+    StoredActionModels dt;
     if (fs::exists(dir / "manifest.json")) {
         const DomainTheoryExpectation expected{settings.env_plugin, settings.env_params, 0, 0};
         dt = load_checked(dir, registry_, expected, "domain-theory cache", settings.plugin);
@@ -400,7 +380,7 @@ DomainTheory DomainTheoryCache::get(const DomainTheorySettings& settings) {
     } else {
         dt = train_into(settings, versions, registry_, dir);
     }
-    entry->value = std::make_shared<DomainTheory>(dt);
+    entry->value = std::make_shared<StoredActionModels>(dt);
     return dt;
 }
 

@@ -3,27 +3,10 @@
 #include <cmath>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "ebnn/error.hpp"
 
 namespace ebnn::rl {
-
-ExplorationSettings ExplorationSettings::from_json(const nlohmann::json& b) {
-    ExplorationSettings s;
-    const auto policy = b.value("policy", std::string("epsilon_greedy"));
-    if (policy == "epsilon_greedy") s.policy = Policy::epsilon_greedy;
-    else if (policy == "boltzmann") s.policy = Policy::boltzmann;
-    else if (policy == "greedy") s.policy = Policy::greedy;
-    else throw ConfigError("exploration: unknown policy \"" + policy + "\"");
-    s.epsilon = b.value("epsilon", s.epsilon);
-    s.epsilon_decay = b.value("epsilon_decay", s.epsilon_decay);
-    s.epsilon_min = b.value("epsilon_min", s.epsilon_min);
-    s.temperature = b.value("temperature", s.temperature);
-    s.temperature_decay = b.value("temperature_decay", s.temperature_decay);
-    s.temperature_min = b.value("temperature_min", s.temperature_min);
-    return s;
-}
 
 std::string ExplorationSettings::describe() const {
     switch (policy) {

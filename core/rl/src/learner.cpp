@@ -136,7 +136,7 @@ ReplayStats Learner::replay() {
         Vector delta;
         if (use_slopes_) {
             g = td_slopes(ep, values, q_, *models_, settings_.td);
-            delta = explanation_errors(ep, settings_.delta_mode, settings_.td);
+            delta = explanation_errors(ep, settings_.replay.delta_mode, settings_.td);
         }
         for (Index t = 0; t < ep.length(); ++t) {
             const auto a = static_cast<std::size_t>(ep.actions[static_cast<std::size_t>(t)]);
@@ -146,8 +146,8 @@ ReplayStats Learner::replay() {
             set.targets(0, i) = y[t];
             if (use_slopes_) {
                 set.slopes.col(i) = g.col(t);
-                if (const double norm = g.col(t).norm(); settings_.slope_clip > 0.0 && norm > settings_.slope_clip)
-                    set.slopes.col(i) *= settings_.slope_clip / norm;
+                const double clip = settings_.replay.slope_clip;
+                if (const double norm = g.col(t).norm(); clip > 0.0 && norm > clip) set.slopes.col(i) *= clip / norm;
                 set.slope_weights[i] = arbitration_.alpha(delta[t]);
                 alpha_sum += set.slope_weights[i];
             }

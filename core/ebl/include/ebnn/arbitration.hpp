@@ -47,9 +47,23 @@ public:
     std::string describe() const override;
 };
 
+/// Which policy, with its one parameter (the other is unused).
+struct ArbitrationSettings {
+    enum class Policy { lob_star, static_alpha, induction } policy = Policy::lob_star;
+    double delta_max = 0.05;  ///< LOB*
+    double alpha = 1.0;       ///< static
+};
+
+/// The policy `settings` name. Throws ConfigError for a parameter out of
+/// range (LobStar, StaticAlpha), naming `context`.
+std::unique_ptr<ArbitrationPolicy> make_arbitration(const ArbitrationSettings& settings,
+                                                    const std::string& context = "arbitration");
+
 /// From a config block: {"policy": "lob*", "delta_max": 0.5},
 /// {"policy": "static", "alpha": 1.0} or {"policy": "induction"}.
-/// Throws ConfigError naming `context`.
+/// Throws ConfigError naming `context`. For configs read outside an
+/// experiment plan (the cup example); `ebnn run` configs are read into
+/// ArbitrationSettings by the experiment library.
 std::unique_ptr<ArbitrationPolicy> make_arbitration(const nlohmann::json& config,
                                                     const std::string& context = "arbitration");
 

@@ -1,82 +1,35 @@
 #pragma once
-// Experiment configs of `ebnn run`: parsed, validated against
-// schemas/experiment.schema.json (unknown keys are errors), defaults filled,
-// variants merged into the base, and every plugin block checked against its
-// plugin (existence, kind, parameters) before anything is trained. Parsing
-// also builds, once, every plugin object a run builds (environment, Q
-// approximators, domain-theory models, test worlds) and reads every setting
-// a run reads, so that `ebnn run --check` refuses exactly what a run would
-// refuse, and a run never fails half-way for a reason its config holds.
+// Experiment configs of `ebnn run`, read into a typed plan (plan.hpp) in
+// stages, each in its own file:
+//   1. merge: validate against schemas/experiment.schema.json (unknown keys
+//      are errors), fill defaults, merge each variant into the base;
+//   2. check plugins: the environment and Q plugins exist, have the right
+//      kind and parameters, and the settings no schema states hold;
+//   3. check conditions: every test world resolves and fits the training world;
+//   4. resolve domain theory: a saved one fits, or its training plugin checks;
+//   5. build every plugin object a run builds once (environment, Q
+//      approximators, domain-theory models, test worlds),
+// so that `ebnn run --check` refuses exactly what a run would refuse, and a
+// run never fails half-way for a reason its config holds.
 //
 // Errors name the file, the JSON path and the reason, e.g.
 //   exp.json: /q_function/plugin: plugin 'simworld' is an environment, but an approximator is needed here
 #include <cstdint>
 #include <filesystem>
 #include <limits>
-#include <map>
 #include <string>
 #include <type_traits>
-#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "ebnn/error.hpp"
-#include "ebnn/plugin.hpp"
-#include "ebnn/rl/learner.hpp"
+#include "ebnn/experiment/plan.hpp"
 
 namespace ebnn {
 class PluginRegistry;
 }
 
 namespace ebnn::experiment {
-
-/// One configuration that is run for every seed.
-struct Variant {
-    std::string name;
-    /// Fully resolved: every default filled in, plugin params resolved
-    /// against their plugins' schemas; no "variants" key.
-    nlohmann::json config;
-    /// JSON path of the block each top-level key came from ("/learner" or
-    /// "/variants/1/learner"), for error messages after parsing.
-    std::map<std::string, std::string> origin;
-    /// The variant's own entry of "variants" (an empty object for the base).
-    nlohmann::json overrides = nlohmann::json::object();
-    /// JSON path of setting `key` of block `block`: the variant's entry if it
-    /// sets that key, else the base block ("/variants/1/learner/q_bounds" or
-    /// "/learner/q_bounds").
-    std::string origin_of(const std::string& block, const std::string& key) const;
-    /// Whether this variant uses a domain theory (its arbitration is not "induction").
-    bool uses_domain_theory() const;
-};
-
-struct ExperimentConfig {
-    std::filesystem::path file;  ///< the config file ("" when parsed from memory)
-    std::string label;           ///< how errors name the file
-    std::string name;
-    nlohmann::json resolved;  ///< base config with defaults and the resolved variants
-    std::vector<Variant> variants;
-    std::vector<std::uint64_t> seeds;
-    int threads = 1;
-    /// Observation size and action count of the environment (probed once).
-    long long observation_dim = 0;
-    int action_count = 0;
-};
-
-/// How a variant's runs learn and are evaluated: read from its resolved
-/// config with checked conversions and the checks no schema states.
-struct RunSettings {
-    rl::LearnerSettings learner;
-    int episodes = 0;
-    int test_starts = 0;
-};
-
-/// Throws ConfigError naming `label` and the JSON path of the block (e.g.
-/// "exp.json: /variants/1/learner/q_bounds: ...").
-RunSettings run_settings(const Variant& variant, const std::string& label);
-
-/// The spec of action `action`'s Q approximator in the run with seed `run_seed`.
-ApproximatorSpec q_function_spec(const Variant& variant, Index observation_dim, int action,
-                                 std::uint64_t run_seed);
 
 /// A count (or seed) of a config as T, or a ConfigError "<context>: ..." if it
 /// is not a whole number from 0 to T's maximum. The schemas bound every
@@ -104,14 +57,14 @@ std::string seed_text_error(const std::string& text);
 /// The experiment schema (schema_dir()/experiment.schema.json).
 const nlohmann::json& experiment_schema();
 
-/// Load and check a config file. Throws ConfigError, PluginError or
-/// DimensionError naming the file and the JSON path.
-ExperimentConfig load_experiment(const std::filesystem::path& file, PluginRegistry& registry);
+/// Load a config file and make its plan. Throws ConfigError, PluginError,
+/// DimensionError or ModelFileError naming the file and the JSON path.
+ExperimentPlan load_experiment(const std::filesystem::path& file, PluginRegistry& registry);
 
 /// The same for a parsed document; `label` names it in errors, relative
 /// domain-theory paths are taken relative to `base_dir`.
-ExperimentConfig parse_experiment(const nlohmann::json& document, const std::string& label,
-                                  const std::filesystem::path& base_dir, PluginRegistry& registry);
+ExperimentPlan parse_experiment(const nlohmann::json& document, const std::string& label,
+                                const std::filesystem::path& base_dir, PluginRegistry& registry);
 
 /// "EBNN (LOB*)" -> "ebnn-lob": safe as a file name.
 std::string slug(const std::string& name);

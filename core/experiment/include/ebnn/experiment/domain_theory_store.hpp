@@ -22,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ebnn/plugin.hpp"
 #include "ebnn/rl/action_models.hpp"
 
 namespace ebnn {
@@ -44,10 +45,6 @@ struct DomainTheorySettings {
     double payoff_scale = 100.0;
     std::uint64_t seed = 0;  ///< the run's "domain_theory" stream
 
-    /// From a resolved experiment (variant) config: its "environment" and
-    /// "domain_theory" blocks, with the run's "domain_theory" seed stream.
-    static DomainTheorySettings from_config(const nlohmann::json& config, std::uint64_t run_seed);
-
     nlohmann::json to_json() const;
     /// The code that trains it: {"ebnn": kVersion, "plugin_api": N,
     /// "plugins": {"<name>": "<version>"}} for the environment and the
@@ -57,7 +54,12 @@ struct DomainTheorySettings {
     std::string key(const nlohmann::json& code_versions) const;
 };
 
-struct DomainTheory {
+/// The action models of a learned domain theory as the store holds them:
+/// the models with the record of their training (manifest, test RMS, folder).
+/// Named for what it is, so that "domain theory" keeps the one meaning of
+/// ebnn::DomainTheory (ebl: what explains an example with a value, a slope
+/// and an error); these models become one through the chain of Eq. 7.
+struct StoredActionModels {
     std::shared_ptr<const rl::ActionModels> models;
     nlohmann::json manifest;
     double test_rms = 0.0;
@@ -65,9 +67,12 @@ struct DomainTheory {
     bool trained_now = false;  ///< false: loaded from disk
 };
 
+/// The spec of action `action`'s model (input obs_dim, output obs_dim + 1).
+ApproximatorSpec action_model_spec(const DomainTheorySettings& settings, Index observation_dim, int action);
+
 /// Sample, train, measure and save into `dir` (atomically per file, the
 /// manifest last, under the folder's lock; see above).
-DomainTheory train_domain_theory(const DomainTheorySettings& settings, PluginRegistry& registry,
+StoredActionModels train_domain_theory(const DomainTheorySettings& settings, PluginRegistry& registry,
                                  const std::filesystem::path& dir);
 
 /// What a domain theory must fit to be used.
@@ -90,7 +95,7 @@ nlohmann::json read_domain_theory_manifest(const std::filesystem::path& dir,
 /// Check and load a saved domain theory; every model file must resolve to a
 /// file inside `dir` and have the manifest's dimensions (checked before the
 /// model is built).
-DomainTheory load_domain_theory(const std::filesystem::path& dir, PluginRegistry& registry,
+StoredActionModels load_domain_theory(const std::filesystem::path& dir, PluginRegistry& registry,
                                 const DomainTheoryExpectation& expected, const std::string& context);
 
 /// Train-once cache: get() returns the domain theory for `settings`, loading
@@ -99,12 +104,12 @@ DomainTheory load_domain_theory(const std::filesystem::path& dir, PluginRegistry
 class DomainTheoryCache {
 public:
     DomainTheoryCache(std::filesystem::path root, PluginRegistry& registry);
-    DomainTheory get(const DomainTheorySettings& settings);
+    StoredActionModels get(const DomainTheorySettings& settings);
 
 private:
     struct Entry {
         std::mutex mutex;
-        std::shared_ptr<DomainTheory> value;
+        std::shared_ptr<StoredActionModels> value;
     };
     std::filesystem::path root_;
     PluginRegistry& registry_;

@@ -4,8 +4,6 @@
 // Boltzmann temperature.
 #include <string>
 
-#include <nlohmann/json_fwd.hpp>
-
 #include "ebnn/random.hpp"
 #include "ebnn/types.hpp"
 
@@ -20,8 +18,6 @@ struct ExplorationSettings {
     double temperature_decay = 0.95;
     double temperature_min = 0.5;
 
-    /// From a resolved config block (keys as in schemas/experiment.schema.json).
-    static ExplorationSettings from_json(const nlohmann::json& block);
     std::string describe() const;
 };
 

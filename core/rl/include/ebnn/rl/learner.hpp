@@ -15,13 +15,19 @@
 
 namespace ebnn::rl {
 
+/// How the learner replays its memory after every episode: all episodes,
+/// backwards, re-estimating every target and slope (paper Sec. 4.3).
+struct ReplaySettings {
+    DeltaMode delta_mode = DeltaMode::step;  ///< the delta that arbitration weighs a slope by
+    double slope_clip = 0.0;  ///< > 0: target slopes longer than this are scaled down to it
+};
+
 struct LearnerSettings {
     TdSettings td;
     int max_steps = 100;  ///< learner's own step cap (truncation) on top of the environment's
-    DeltaMode delta_mode = DeltaMode::step;
     ExplorationSettings exploration;
+    ReplaySettings replay;
     double success_reward = 0.0;  ///< a terminal step with reward > this is a success
-    double slope_clip = 0.0;  ///< > 0: target slopes longer than this are scaled down to it
     double q_min = -100.0, q_max = 100.0;  ///< QFunction::set_bounds (the pay-off range)
 };
 

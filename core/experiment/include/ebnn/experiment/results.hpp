@@ -1,0 +1,39 @@
+#pragma once
+// What a run produces: per-episode records, the final policy's results in
+// each test world, and what it used.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ebnn::experiment {
+
+struct EpisodeRecord {
+    int episode = 0;  ///< 1-based
+    int steps = 0;
+    double total_reward = 0.0;
+    double test_success = 0.0;
+    double test_mean_steps = 0.0;
+    double mean_alpha = 0.0;
+    double seconds = 0.0;  ///< wall time of the episode (explore + replay + evaluation)
+};
+
+/// The final greedy policy of a run tested under one condition (a world).
+struct ConditionRecord {
+    std::string name;  ///< "training": the training world
+    double test_success = 0.0;
+    double test_mean_steps = 0.0;
+};
+
+struct RunResult {
+    std::string variant;
+    std::uint64_t seed = 0;
+    std::vector<EpisodeRecord> episodes;
+    /// Empty when the variant has no evaluation.conditions; else "training"
+    /// first, then the conditions in config order.
+    std::vector<ConditionRecord> conditions;
+    double domain_theory_rms = -1.0;  ///< test RMS of the action models; < 0: none used
+    std::string domain_theory_dir;
+    double seconds = 0.0;
+};
+
+}  // namespace ebnn::experiment

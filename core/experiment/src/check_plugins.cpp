@@ -1,0 +1,45 @@
+// Stage 2 of parse_experiment: the environment and the Q function name
+// plugins of the right kind, with parameters their schemas accept.
+#include "config_stages.hpp"
+#include "ebnn/error.hpp"
+#include "ebnn/registry.hpp"
+
+namespace ebnn::experiment::stages {
+
+void require_plugin(PluginRegistry& registry, const std::string& name, PluginKind kind, const std::string& context) {
+    const PluginInfo* info = nullptr;
+    try {
+        info = &registry.info(name);
+    } catch (const PluginError& e) {
+        throw PluginError(context + ": " + e.what());
+    }
+    if (info->kind != kind)
+        throw PluginError(context + ": plugin '" + name + "' is an " + to_string(info->kind) + ", but an " +
+                          to_string(kind) + " is needed here");
+}
+
+void check_environment(ExperimentPlan& plan, MergedConfig& merged, PluginRegistry& registry) {
+    auto& block = merged.base["environment"];
+    PluginChoice& env = plan.environment;
+    env.plugin = block["plugin"].get<std::string>();
+    env.params_at = plan.label + ": /environment/params";
+    require_plugin(registry, env.plugin, PluginKind::environment, plan.label + ": /environment/plugin");
+    env.params = registry.resolve_params(env.plugin, block["params"], env.params_at);
+    block["params"] = env.params;
+    for (auto& v : merged.variants) v.config["environment"]["params"] = env.params;
+    const auto probe = registry.create_environment(env.plugin, env.params, env.params_at);
+    plan.observation_dim = probe->observation_dim();
+    plan.action_count = probe->action_count();
+}
+
+void check_q_function(VariantPlan& plan, MergedVariant& variant, PluginRegistry& registry) {
+    auto& block = variant.config["q_function"];
+    PluginChoice& q = plan.q_function;
+    q.plugin = block["plugin"].get<std::string>();
+    q.params_at = variant.at("q_function") + "/params";
+    require_plugin(registry, q.plugin, PluginKind::approximator, variant.at("q_function") + "/plugin");
+    q.params = registry.resolve_params(q.plugin, block["params"], q.params_at);
+    block["params"] = q.params;
+}
+
+}  // namespace ebnn::experiment::stages
