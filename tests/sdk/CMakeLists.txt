@@ -22,7 +22,7 @@ add_custom_target(ebnn_sdk_test_plugins
 
 # ebnn::heap_counter_hook: this executable counts its heap allocations, as
 # `ebnn` does, so the allocation check measures here too.
-ebnn_add_test(NAME test_sdk SOURCES conformance_test.cpp environment_conformance_test.cpp
+ebnn_add_test(NAME test_sdk SOURCES conformance_test.cpp environment_conformance_test.cpp check_independence_test.cpp
               LIBS ebnn::heap_counter_hook)
 add_dependencies(test_sdk ebnn_sdk_test_plugins)
 # The shipped approximators and environments are checked too; build them first when present.
