@@ -38,3 +38,16 @@ TEST_CASE("arbitration policies are built from config blocks") {
     CHECK_THROWS_WITH(ebnn::make_arbitration({{"policy", "magic"}}), Contains("magic"));
     CHECK_THROWS_AS(ebnn::make_arbitration({{"policy", "static"}, {"alpha", -2.0}}), ebnn::ConfigError);
 }
+
+TEST_CASE("arbitration policies are built from typed settings, range errors naming the context") {
+    using Policy = ebnn::ArbitrationSettings::Policy;
+    const auto lob = ebnn::make_arbitration(ebnn::ArbitrationSettings{Policy::lob_star, 0.2, 0.0});
+    CHECK(lob->alpha(0.1) == Approx(0.5));
+    CHECK(lob->describe() == "LOB*(delta_max=0.2)");
+    CHECK(ebnn::make_arbitration(ebnn::ArbitrationSettings{Policy::static_alpha, 0.0, 0.3})->alpha(9.0) == Approx(0.3));
+    CHECK(ebnn::make_arbitration(ebnn::ArbitrationSettings{Policy::induction, 0.0, 0.0})->alpha(0.0) == 0.0);
+    CHECK_THROWS_WITH(ebnn::make_arbitration(ebnn::ArbitrationSettings{Policy::lob_star, 0.0, 0.0}, "exp.json: /arbitration"),
+                      Contains("exp.json: /arbitration") && Contains("delta_max"));
+    CHECK_THROWS_AS(ebnn::make_arbitration(ebnn::ArbitrationSettings{Policy::static_alpha, 0.0, -1.0}),
+                    ebnn::ConfigError);
+}

@@ -5,6 +5,10 @@
 // message names the file and the JSON path of the block.
 #include <catch2/catch.hpp>
 
+#include <map>
+#include <string>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "hostile.hpp"
@@ -32,17 +36,25 @@ json quick_config() {
 }
 
 // `ebnn run exp.json` (with `extra` arguments) in a fresh folder holding
-// only exp.json; the outcome, and whether the folder still holds only it.
+// only exp.json and the setup's files; the outcome, and whether the folder
+// still holds only them.
 struct Refusal {
     Outcome outcome;
     bool nothing_written = false;
 };
 
-Refusal run_config(const json& config, std::vector<std::string> extra = {}) {
+struct Setup {
+    std::vector<std::string> global;            ///< options before "run"
+    std::map<std::string, std::string> files;  ///< more files in the folder
+};
+
+Refusal run_config(const json& config, std::vector<std::string> extra = {}, const Setup& setup = {}) {
     ScratchDir dir("config");
     write_file(dir / "exp.json", config.dump(2));
+    for (const auto& [name, text] : setup.files) write_file(dir / name, text);
     const auto before = snapshot(dir.path);
-    std::vector<std::string> args{"run", "exp.json", "--quiet", "--out", "out"};
+    std::vector<std::string> args = setup.global;
+    for (const char* arg : {"run", "exp.json", "--quiet", "--out", "out"}) args.push_back(arg);
     args.insert(args.end(), extra.begin(), extra.end());
     Refusal r;
     r.outcome = run(ebnn_program(), args, dir.path);
@@ -53,10 +65,12 @@ Refusal run_config(const json& config, std::vector<std::string> extra = {}) {
 // Both `ebnn run --check` and `ebnn run` refuse `config` with exit code 2,
 // a message naming exp.json and the JSON path `path` (and `also`), and
 // write nothing.
-void check_refused(const json& config, const std::string& path, const std::string& also = "") {
+void check_refused(const json& config, const std::string& path, const std::string& also = "",
+                   const Setup& setup = {}) {
     for (const bool check_only : {true, false}) {
         INFO((check_only ? "ebnn run --check" : "ebnn run"));
-        const auto r = run_config(config, check_only ? std::vector<std::string>{"--check"} : std::vector<std::string>{});
+        const auto r =
+            run_config(config, check_only ? std::vector<std::string>{"--check"} : std::vector<std::string>{}, setup);
         INFO("exit " << r.outcome.exit_code << "; stderr: " << r.outcome.err);
         CHECK(r.outcome.exit_code == 2);
         CHECK_THAT(r.outcome.err, StartsWith("ebnn: error: exp.json: "));
@@ -171,4 +185,25 @@ TEST_CASE("variant names that map to one results file are refused, naming both",
     check_refused(config, "/variants/1/name", "'A b'");
     const auto r = run_config(config, {"--check"});
     CHECK_THAT(r.outcome.err, Contains("'a-B'") && Contains("/variants/0/name") && Contains("a-b-seed"));
+}
+
+// Constraints that used to surface only mid-run, after the run record was
+// written, and without a JSON path: the plan checks them now.
+TEST_CASE("an environment without actions is refused up front, naming its params", "[config]") {
+    auto config = quick_config();
+    config["environment"] = {{"plugin", "sdk-faulty-env"}, {"params", {{"defect", "no_actions"}}}};
+    check_refused(config, "/environment/params", "0 actions", {{"--plugin-path", test_plugin_dir().string()}, {}});
+}
+
+TEST_CASE("a domain-theory cache folder that is a file is refused up front, naming cache_dir", "[config]") {
+    // Only when some variant trains a domain theory: induction needs no cache.
+    check_refused(quick_config(), "/domain_theory/cache_dir", "is not a folder", {{}, {{"cache", "a file"}}});
+    auto below_a_file = quick_config();
+    below_a_file["domain_theory"]["cache_dir"] = "cache/domain-theories";
+    check_refused(below_a_file, "/domain_theory/cache_dir", "is not a folder", {{}, {{"cache", "a file"}}});
+    auto induction = quick_config();
+    induction["arbitration"] = {{"policy", "induction"}};
+    const auto r = run_config(induction, {"--check"}, {{}, {{"cache", "a file"}}});
+    INFO(r.outcome.err);
+    CHECK(r.outcome.exit_code == 0);
 }

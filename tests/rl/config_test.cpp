@@ -5,6 +5,7 @@
 
 #include "ebnn/error.hpp"
 #include "ebnn/experiment/config.hpp"
+#include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
 #include "rl_test_support.hpp"
 
@@ -60,6 +61,41 @@ TEST_CASE("a valid config resolves with every default filled in") {
     CHECK_FALSE(c.variants[1].uses_domain_theory());
     CHECK(c.variants[1].origin.at("arbitration") == "/variants/1/arbitration");
     CHECK(c.resolved["variants"].size() == 2);
+}
+
+TEST_CASE("the plan holds typed learner, exploration, replay, arbitration and evaluation settings") {
+    test::TempDir dir;
+    json config = valid_config();
+    config["learner"]["exploration"] = {{"policy", "boltzmann"}, {"temperature", 4.0}};
+    config["learner"]["delta"] = "chain";
+    config["learner"]["slope_clip"] = 50.0;
+    config["learner"]["q_bounds"] = {-10, 10};
+    config["evaluation"] = {{"test_starts", 7}};
+    config["variants"] = {{{"name", "static"}, {"arbitration", {{"policy", "static"}, {"alpha", 0.25}}}},
+                          {{"name", "induction"}, {"arbitration", {{"policy", "induction"}}}}};
+    PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
+    const auto plan = experiment::load_experiment(test::write_json(dir / "exp.json", config), registry);
+    const auto& v = plan.variants[0];
+    CHECK(v.learner.exploration.policy == rl::ExplorationSettings::Policy::boltzmann);
+    CHECK(v.learner.exploration.temperature == 4.0);
+    CHECK(v.learner.exploration.temperature_decay == 0.95);  // schema default
+    CHECK(v.learner.replay.delta_mode == rl::DeltaMode::chain);
+    CHECK(v.learner.replay.slope_clip == 50.0);
+    CHECK(v.learner.q_min == -10.0);
+    CHECK(v.learner.q_max == 10.0);
+    CHECK(v.learner.max_steps == 10);
+    CHECK(v.q_scale == 100.0);
+    CHECK(v.arbitration.policy == ArbitrationSettings::Policy::static_alpha);
+    CHECK(v.arbitration.alpha == 0.25);
+    CHECK(v.evaluation.test_starts == 7);
+    CHECK(v.file_stem == "static");
+    CHECK_THAT(v.q_function.params_at, Catch::EndsWith("exp.json: /q_function/params"));
+    REQUIRE(v.domain_theory.source == experiment::DomainTheoryPlan::Source::trained);
+    CHECK(v.domain_theory.training.examples_per_action == 20);
+    CHECK(v.domain_theory.training.env_plugin == "toy-env");
+    CHECK(v.domain_theory.for_run(1).seed == derive_seed(1, "domain_theory"));
+    CHECK(plan.variants[1].domain_theory.source == experiment::DomainTheoryPlan::Source::none);
+    CHECK(plan.trains_domain_theories());
 }
 
 TEST_CASE("a value of the wrong type names the file and the JSON path") {

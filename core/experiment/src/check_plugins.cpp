@@ -30,6 +30,11 @@ void check_environment(ExperimentPlan& plan, MergedConfig& merged, PluginRegistr
     const auto probe = registry.create_environment(env.plugin, env.params, env.params_at);
     plan.observation_dim = probe->observation_dim();
     plan.action_count = probe->action_count();
+    if (plan.observation_dim < 1 || plan.action_count < 1)
+        throw DimensionError(env.params_at + ": environment '" + env.plugin + "' has " +
+                             std::to_string(plan.observation_dim) + " observations and " +
+                             std::to_string(plan.action_count) +
+                             " actions; Q-learning needs at least one of each");
 }
 
 void check_q_function(VariantPlan& plan, MergedVariant& variant, PluginRegistry& registry) {
