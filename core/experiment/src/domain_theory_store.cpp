@@ -129,27 +129,58 @@ std::string DomainTheorySettings::key(const json& code_versions) const {
 
 namespace {
 
-StoredActionModels train_into(const DomainTheorySettings& s, const json& versions, PluginRegistry& registry,
-                        const fs::path& dir) {
+/// Action models trained and measured, before they are saved.
+struct TrainedModels {
+    Index observation_dim = 0;
+    int action_count = 0;
+    std::vector<std::shared_ptr<Approximator>> approximators;
+    std::shared_ptr<const rl::ActionModels> models;
+    rl::ModelError test_error, train_error;
+};
+
+TrainedModels train_models(const DomainTheorySettings& s, PluginRegistry& registry) {
     const auto env = registry.create_environment(s.env_plugin, s.env_params, "domain theory");
     const Index n = env->observation_dim();
-    const int A = env->action_count();
     const auto train = rl::sample_transitions(*env, s.examples_per_action, s.walk_length, s.payoff_scale,
                                               derive_seed(s.seed, "train_transitions"));
     const auto test = rl::sample_transitions(*env, s.test_examples_per_action, s.walk_length, s.payoff_scale,
                                              derive_seed(s.seed, "test_transitions"));
-    const auto models = rl::train_action_models(train, [&](int a) {
+    TrainedModels t;
+    t.observation_dim = n;
+    t.action_count = env->action_count();
+    t.approximators = rl::train_action_models(train, [&](int a) {
         return registry.create_approximator(s.plugin, action_model_spec(s, n, a), "domain theory");
     });
-    std::vector<std::shared_ptr<const DifferentiableModel>> frozen(models.begin(), models.end());
-    StoredActionModels dt;
-    dt.models = std::make_shared<rl::ActionModels>(frozen, n, s.payoff_scale);
-    const auto test_error = rl::action_model_error(*dt.models, test);
-    const auto train_error = rl::action_model_error(*dt.models, train);
-    dt.test_rms = test_error.rms;
-    dt.dir = dir;
-    dt.trained_now = true;
+    std::vector<std::shared_ptr<const DifferentiableModel>> frozen(t.approximators.begin(), t.approximators.end());
+    t.models = std::make_shared<rl::ActionModels>(frozen, n, s.payoff_scale);
+    t.test_error = rl::action_model_error(*t.models, test);
+    t.train_error = rl::action_model_error(*t.models, train);
+    return t;
+}
 
+json manifest_of(const DomainTheorySettings& s, const json& versions, const std::string& plugin_name,
+                 const TrainedModels& t, const json& files) {
+    return {{"format", kDomainTheoryFormat},
+            {"key", s.key(versions)},
+            {"versions", versions},
+            {"environment", {{"plugin", s.env_plugin}, {"params", s.env_params}}},
+            {"observation_dim", t.observation_dim},
+            {"action_count", t.action_count},
+            {"approximator", {{"plugin", plugin_name}, {"params", s.params}}},
+            {"examples_per_action", s.examples_per_action},
+            {"test_examples_per_action", s.test_examples_per_action},
+            {"walk_length", s.walk_length},
+            {"payoff_scale", s.payoff_scale},
+            {"seed", s.seed},
+            {"test_rms", t.test_error.rms},
+            {"test_rms_per_action", t.test_error.rms_per_action},
+            {"train_rms", t.train_error.rms},
+            {"models", files}};
+}
+
+/// The model files, then the manifest (see the header); returns the manifest.
+json save_models(const DomainTheorySettings& s, const json& versions, const TrainedModels& t,
+                 PluginRegistry& registry, const fs::path& dir) {
     // From here on the folder is incomplete: no manifest until the end.
     std::error_code ec;
     fs::remove(dir / "manifest.json", ec);
@@ -159,30 +190,27 @@ StoredActionModels train_into(const DomainTheorySettings& s, const json& version
     // config may have used: readers look it up on the search path.
     const std::string plugin_name = registry.info(s.plugin).name;
     json files = json::array();
-    for (int a = 0; a < A; ++a) {
-        save_model_file(dir / model_file_name(a), plugin_name, action_model_spec(s, n, a),
-                        *models[static_cast<std::size_t>(a)]);
+    for (int a = 0; a < t.action_count; ++a) {
+        save_model_file(dir / model_file_name(a), plugin_name, action_model_spec(s, t.observation_dim, a),
+                        *t.approximators[static_cast<std::size_t>(a)]);
         files.push_back(model_file_name(a));
     }
-    dt.manifest = {{"format", kDomainTheoryFormat},
-                   {"key", s.key(versions)},
-                   {"versions", versions},
-                   {"environment", {{"plugin", s.env_plugin}, {"params", s.env_params}}},
-                   {"observation_dim", n},
-                   {"action_count", A},
-                   {"approximator", {{"plugin", plugin_name}, {"params", s.params}}},
-                   {"examples_per_action", s.examples_per_action},
-                   {"test_examples_per_action", s.test_examples_per_action},
-                   {"walk_length", s.walk_length},
-                   {"payoff_scale", s.payoff_scale},
-                   {"seed", s.seed},
-                   {"test_rms", test_error.rms},
-                   {"test_rms_per_action", test_error.rms_per_action},
-                   {"train_rms", train_error.rms},
-                   {"models", files}};
+    const json manifest = manifest_of(s, versions, plugin_name, t, files);
     // The manifest goes last: its presence means the folder is complete.
-    write_file_atomically(dir / "manifest.json", dt.manifest.dump(2) + "\n");
-    return dt;
+    write_file_atomically(dir / "manifest.json", manifest.dump(2) + "\n");
+    return manifest;
+}
+
+StoredActionModels train_into(const DomainTheorySettings& s, const json& versions, PluginRegistry& registry,
+                              const fs::path& dir) {
+    const TrainedModels t = train_models(s, registry);
+    StoredActionModels stored;
+    stored.models = t.models;
+    stored.test_rms = t.test_error.rms;
+    stored.dir = dir;
+    stored.trained_now = true;
+    stored.manifest = save_models(s, versions, t, registry, dir);
+    return stored;
 }
 
 }  // namespace
@@ -254,18 +282,22 @@ fs::path model_path(const fs::path& dir, const std::string& name, const std::str
     return file;
 }
 
-}  // namespace
+/// "\n    /key: trained with X, the experiment has Y" per differing parameter.
+std::string param_differences(const json& saved, const json& wanted) {
+    std::string differences;
+    for (const auto& op : json::diff(saved, wanted)) {
+        const json::json_pointer at(op["path"].get<std::string>());
+        differences += fmt::format("\n    {}: trained with {}, the experiment has {}", at.to_string(),
+                                   saved.contains(at) ? saved[at].dump() : "(absent)",
+                                   wanted.contains(at) ? wanted[at].dump() : "(absent)");
+    }
+    return differences;
+}
 
-json read_domain_theory_manifest(const fs::path& dir, const DomainTheoryExpectation& expected,
-                                 const std::string& context) {
-    const fs::path file = dir / "manifest.json";
-    if (!fs::exists(file))
-        throw ConfigError(context + ": no saved domain theory in " + dir.string() + " (manifest.json is missing)");
-    const json m = load_json_file(file);
-    const std::string where = context + ": " + file.string();
-    if (!m.is_object() || !m.contains("format") || m["format"] != kDomainTheoryFormat)
-        throw ModelFileError(fmt::format("{}: not a domain-theory manifest of format {}", where, kDomainTheoryFormat));
-    check_manifest_fields(m, where);
+/// The manifest's sizes and environment are the experiment's.
+void check_manifest_fits(const json& m, const fs::path& dir, const DomainTheoryExpectation& expected,
+                         const std::string& context) {
+    const std::string where = context + ": " + (dir / "manifest.json").string();
     const auto obs = m["observation_dim"].get<long long>();
     const auto actions = m["action_count"].get<int>();
     const auto env_plugin = m["environment"]["plugin"].get<std::string>();
@@ -279,21 +311,16 @@ json read_domain_theory_manifest(const fs::path& dir, const DomainTheoryExpectat
         throw ConfigError(fmt::format("{}: the domain theory was trained for environment '{}', the experiment uses '{}'",
                                       where, env_plugin, expected.env_plugin));
     if (const json saved = m["environment"].value("params", json());
-        !expected.env_params.is_null() && saved != expected.env_params) {
-        std::string differences;
-        for (const auto& op : json::diff(saved, expected.env_params)) {
-            const json::json_pointer at(op["path"].get<std::string>());
-            differences += fmt::format("\n    {}: trained with {}, the experiment has {}", at.to_string(),
-                                       saved.contains(at) ? saved[at].dump() : "(absent)",
-                                       expected.env_params.contains(at) ? expected.env_params[at].dump()
-                                                                        : "(absent)");
-        }
-        throw ConfigError(where + ": the domain theory was trained for other environment parameters:" + differences);
-    }
-    // The model files' containers and headers too (not their payloads), so
-    // that a config naming this folder is refused at once, before a run
-    // writes anything.
-    const auto n = static_cast<Index>(obs);
+        !expected.env_params.is_null() && saved != expected.env_params)
+        throw ConfigError(where + ": the domain theory was trained for other environment parameters:" +
+                          param_differences(saved, expected.env_params));
+}
+
+/// The model files' containers and headers too (not their payloads), so
+/// that a config naming this folder is refused at once, before a run
+/// writes anything.
+void check_model_headers(const json& m, const fs::path& dir, const std::string& context) {
+    const auto n = static_cast<Index>(m["observation_dim"].get<long long>());
     const auto plugin = m["approximator"]["plugin"].get<std::string>();
     for (const auto& name : m["models"]) {
         const fs::path model = model_path(dir, name.get<std::string>(), context);
@@ -307,6 +334,22 @@ json read_domain_theory_manifest(const fs::path& dir, const DomainTheoryExpectat
             throw ModelFileError(fmt::format("{}: {}: header: \"plugin\" is '{}', the manifest says '{}'", context,
                                              model.string(), header.plugin_name, plugin));
     }
+}
+
+}  // namespace
+
+json read_domain_theory_manifest(const fs::path& dir, const DomainTheoryExpectation& expected,
+                                 const std::string& context) {
+    const fs::path file = dir / "manifest.json";
+    if (!fs::exists(file))
+        throw ConfigError(context + ": no saved domain theory in " + dir.string() + " (manifest.json is missing)");
+    const json m = load_json_file(file);
+    const std::string where = context + ": " + file.string();
+    if (!m.is_object() || !m.contains("format") || m["format"] != kDomainTheoryFormat)
+        throw ModelFileError(fmt::format("{}: not a domain-theory manifest of format {}", where, kDomainTheoryFormat));
+    check_manifest_fields(m, where);
+    check_manifest_fits(m, dir, expected, context);
+    check_model_headers(m, dir, context);
     return m;
 }
 
