@@ -1,26 +1,18 @@
+// The approximator checks of building and fitting, of the derivatives and
+// of bad training data (the others: approximator_const_checks.cpp,
+// approximator_file_checks.cpp).
 #include "approximator_checks.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
-#include <functional>
 #include <limits>
-#include <sstream>
-#include <utility>
-#include <vector>
 
 #include <fmt/format.h>
 
 #include "ebnn/error.hpp"
-#include "ebnn/files.hpp"
 #include "ebnn/finite_difference.hpp"
-#include "ebnn/heap_counter.hpp"
-#include "ebnn/model_file.hpp"
 
 namespace ebnn::conformance {
-
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -39,43 +31,7 @@ double variance_loss(const TrainingSet& data) {
     return (data.targets.colwise() - mean).colwise().squaredNorm().mean();
 }
 
-Matrix predictions(const Approximator& model, const Matrix& X) {
-    Matrix Y(model.output_dim(), X.cols());
-    model.predict_batch(X, Y);
-    return Y;
-}
-
-std::string payload_of(const Approximator& model) {
-    std::ostringstream out;
-    model.save(out);
-    return std::move(out).str();
-}
-
-ApproximatorSpec spec_with_seed(ApproximatorSpec spec, std::uint64_t seed) {
-    spec.seed = seed;
-    return spec;
-}
-
 std::string sci(double x) { return fmt::format("{:.2e}", x); }
-
-/// A second fitted model, unlike the reference, for the plugin's own load()
-/// to be tried on.
-std::shared_ptr<Approximator> other_model(const ModelFactory& factory, const Problem& problem) {
-    const std::uint64_t seed = factory.spec().seed;
-    Rng rng(derive_seed(seed, "conformance/other"));
-    auto other = factory.make(seed + 2);
-    other->fit(problem.target.sample(rng, 25, false));
-    return other;
-}
-
-/// The plugin's own load(): every defect is a ModelFileError, and the
-/// object it was called on is left exactly as it was (strong guarantee).
-void require_refused(Approximator& model, const Matrix& batch, const std::string& bytes, const std::string& what) {
-    const Matrix before = predictions(model, batch);
-    std::istringstream in(bytes);
-    expect_throw<ModelFileError>([&] { model.load(in); }, what, "ModelFileError");
-    require(identical(before, predictions(model, batch)), what + ": refused, but the model was changed");
-}
 
 }  // namespace
 
@@ -199,214 +155,6 @@ std::string check_predict_batch_vs_predict_one(const Approximator& model, const 
     require(worst <= options.consistency_tolerance, fmt::format("max error {}", sci(worst)));
     return fmt::format("{} columns, max error {} (tol {})", batch.cols(), sci(worst),
                        sci(options.consistency_tolerance));
-}
-
-std::string check_no_allocation(const Approximator& model, const Problem& problem) {
-    const HeapAllocationCounter count = heap_allocation_counter();
-    if (!count)
-        return "not measured: this program counts no heap allocations "
-               "(`ebnn check-plugin` does; see ebnn/heap_counter.hpp)";
-    const Matrix &probes = problem.probes, &cotangents = problem.cotangents, &batch = problem.batch;
-    // The methods of the learner's inner loops, with caller-sized outputs
-    // as it passes them; the first calls may grow a per-thread scratch
-    // buffer, the later ones may not allocate. (jacobian() is not one of
-    // them: its default, rows by VJP, allocates its two vectors.)
-    Matrix Y(problem.out, batch.cols());
-    Vector y(problem.out), g(problem.in);
-    const std::vector<std::pair<const char*, std::function<void(Index)>>> methods = {
-        {"predict_batch", [&](Index) { model.predict_batch(batch, Y); }},
-        {"predict_one", [&](Index p) { model.predict_one(probes.col(p), y); }},
-        {"vjp", [&](Index p) { model.vjp(probes.col(p), cotangents.col(p), g); }},
-        {"predict_and_vjp", [&](Index p) { model.predict_and_vjp(probes.col(p), cotangents.col(p), y, g); }},
-    };
-    std::string allocating;
-    constexpr int kRepeats = 5;
-    for (const auto& [name, call] : methods) {
-        for (Index p = 0; p < probes.cols(); ++p) call(p);  // warm-up
-        const std::uint64_t before = count().calls;
-        for (int r = 0; r < kRepeats; ++r)
-            for (Index p = 0; p < probes.cols(); ++p) call(p);
-        const std::uint64_t made = count().calls - before;
-        if (made > 0)
-            allocating += fmt::format("{}{} ({} allocations in {} calls)", allocating.empty() ? "" : ", ", name,
-                                      made, kRepeats * probes.cols());
-    }
-    require(allocating.empty(), "allocates on the heap after warm-up: " + allocating);
-    return fmt::format("{} calls of each after warm-up: no heap allocation", kRepeats * probes.cols());
-}
-
-std::string check_thread_safety(const Approximator& model, const Problem& problem, const ConformanceOptions& options) {
-    const Index in = problem.in, out = problem.out;
-    const Matrix &probes = problem.probes, &cotangents = problem.cotangents, &batch = problem.batch;
-    // Every const method on one shared object from many threads at once,
-    // each call compared with the single-threaded result. A race in
-    // shared scratch memory shows as a wrong result only when another
-    // thread writes the scratch between one call's write and its read,
-    // so the threads call with different arguments (each walks the
-    // probes from its own offset), every method in turn (a thread
-    // preempted inside one is overtaken by others calling it), more
-    // threads than cores (preemption inside a method is what exposes a
-    // race on a loaded machine), for a minimum time. The first wrong
-    // result stops them.
-    struct Outputs {
-        Vector y, g, y2, g2;
-        Matrix J, Y;
-    };
-    auto sized = [&] {
-        return Outputs{Vector(out), Vector(in), Vector(out), Vector(in), Matrix(out, in), Matrix(out, batch.cols())};
-    };
-    // Method k on probe p into r; true if it matches `want`.
-    constexpr int kMethods = 5;
-    const char* const method_names[kMethods] = {"predict_one", "vjp", "predict_and_vjp", "jacobian", "predict_batch"};
-    auto call = [&](int k, Index p, Outputs& r) {
-        switch (k) {
-            case 0: model.predict_one(probes.col(p), r.y); break;
-            case 1: model.vjp(probes.col(p), cotangents.col(p), r.g); break;
-            case 2: model.predict_and_vjp(probes.col(p), cotangents.col(p), r.y2, r.g2); break;
-            case 3: model.jacobian(probes.col(p), r.J); break;
-            default: model.predict_batch(batch, r.Y); break;
-        }
-    };
-    auto matches = [&](int k, const Outputs& r, const Outputs& want) {
-        switch (k) {
-            case 0: return identical(r.y, want.y);
-            case 1: return identical(r.g, want.g);
-            case 2: return identical(r.y2, want.y2) && identical(r.g2, want.g2);
-            case 3: return identical(r.J, want.J);
-            default: return identical(r.Y, want.Y);
-        }
-    };
-    std::vector<Outputs> reference;
-    for (Index p = 0; p < probes.cols(); ++p) {
-        reference.push_back(sized());
-        for (int k = 0; k < kMethods; ++k) call(k, p, reference.back());
-    }
-
-    const int threads = std::max(2, options.threads);
-    // What exposes a race is a call overtaken by another thread's call of
-    // the same object (concurrently, or while it was preempted): run at
-    // least race_seconds and until enough calls were overtaken, which on
-    // a loaded machine takes longer (at most 20 x race_seconds).
-    constexpr long kMinOvertaken = 20000;
-    std::atomic<long> calls{0}, completed{0}, overtaken{0};
-    const auto now = std::chrono::steady_clock::now();
-    const auto until = now + std::chrono::duration<double>(options.race_seconds);
-    const auto hard_until = now + std::chrono::duration<double>(20 * options.race_seconds);
-    ThreadRace race;
-    const std::string failure = race.run(threads, [&](int t) {
-        Outputs r = sized();
-        long made = 0;
-        for (long round = 0; !race.stopped(); ++round) {
-            const auto time = std::chrono::steady_clock::now();
-            if (time >= hard_until || (time >= until && overtaken.load() >= kMinOvertaken)) break;
-            long overtaken_here = 0;
-            for (Index q = 0; q < probes.cols(); ++q) {
-                const Index p = (q + t + round) % probes.cols();
-                for (int k = 0; k < kMethods; ++k) {
-                    const long before = completed.load(std::memory_order_relaxed);
-                    call(k, p, r);
-                    overtaken_here += completed.fetch_add(1, std::memory_order_relaxed) != before;
-                    ++made;
-                    if (!matches(k, r, reference[static_cast<std::size_t>(p)]))
-                        race.fail(fmt::format("{} at probe {} on thread {} differs from the single-threaded result",
-                                              method_names[k], p, t));
-                }
-            }
-            overtaken += overtaken_here;
-        }
-        calls += made;
-    });
-    require(failure.empty(), fmt::format("{} ({} threads, {} calls, {} overtaken by another thread's)", failure,
-                                         threads, calls.load(), overtaken.load()));
-    return fmt::format("{} threads, {} calls of the const methods on one object, {} overtaken by another "
-                       "thread's: identical",
-                       threads, calls.load(), overtaken.load());
-}
-
-std::string check_save_load_round_trip(const Approximator& reference, const ModelFactory& factory,
-                                       const ModelFiles& files, const Problem& problem) {
-    const fs::path path = files.dir / "model.ebnn";
-    save_model_file(path, files.plugin_name, factory.spec(), reference);
-    const LoadedModel loaded = load_model_file(path, files.registry, files.expectation);
-    require(loaded.model->input_dim() == problem.in && loaded.model->output_dim() == problem.out,
-            "dimensions changed");
-    require(identical(predictions(reference, problem.batch), predictions(*loaded.model, problem.batch)),
-            "loaded model predicts differently");
-    Vector g(problem.in), g1(problem.in);
-    for (Index p = 0; p < problem.probes.cols(); ++p) {
-        reference.vjp(problem.probes.col(p), problem.cotangents.col(p), g);
-        loaded.model->vjp(problem.probes.col(p), problem.cotangents.col(p), g1);
-        require(identical(g, g1), "loaded model has a different vjp");
-    }
-    require(payload_of(*loaded.model) == payload_of(reference), "saving the loaded model gives different bytes");
-    return fmt::format("{} payload bytes; predictions, vjp and re-saved bytes identical", payload_of(reference).size());
-}
-
-std::string check_refit_after_load(const ModelFactory& factory, const ModelFiles& files, const Problem& problem) {
-    // A loaded model must carry everything a later fit uses (learned
-    // weights, scaling, random streams, ...): fitted once, saved, loaded,
-    // then both fitted again on the same data, it and the original must
-    // stay indistinguishable.
-    const std::uint64_t seed = factory.spec().seed;
-    Rng rng(derive_seed(seed, "conformance/refit"));
-    auto original = factory.make(seed + 3);
-    original->fit(problem.train);
-    const fs::path path = files.dir / "refit.ebnn";
-    save_model_file(path, files.plugin_name, spec_with_seed(factory.spec(), seed + 3), *original);
-    const LoadedModel loaded = load_model_file(path, files.registry, files.expectation);
-    for (int round = 1; round <= 2; ++round) {
-        const TrainingSet more = problem.target.sample(rng, 30, false);
-        original->fit(more);
-        loaded.model->fit(more);
-        require(identical(predictions(*original, problem.batch), predictions(*loaded.model, problem.batch)),
-                fmt::format("after fit {} on new data the loaded model predicts differently from the "
-                            "original: its saved state misses something fit() uses",
-                            round));
-    }
-    return "fitted, saved, loaded, then fitted twice more: predictions identical";
-}
-
-std::string check_corrupt_file_refused(const Approximator& reference, const ModelFactory& factory,
-                                       const ModelFiles& files) {
-    const fs::path good = files.dir / "intact.ebnn", bad = files.dir / "bad.ebnn";
-    save_model_file(good, files.plugin_name, factory.spec(), reference);
-    const std::string bytes = read_file(good);
-    for (const std::size_t cut : {bytes.size() / 2, bytes.size() - 1}) {
-        write_file_atomically(bad, std::string_view(bytes).substr(0, cut));
-        expect_throw<ModelFileError>([&] { load_model_file(bad, files.registry, files.expectation); },
-                                     fmt::format("file cut to {} of {} bytes", cut, bytes.size()), "ModelFileError");
-    }
-    std::string flipped = bytes;
-    flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 0x5a);
-    write_file_atomically(bad, flipped);
-    expect_throw<ModelFileError>([&] { load_model_file(bad, files.registry, files.expectation); },
-                                 "file with a flipped byte", "ModelFileError");
-    return "truncated and corrupted files -> ModelFileError";
-}
-
-std::string check_truncated_payload_refused(const Approximator& reference, const ModelFactory& factory,
-                                            const Problem& problem) {
-    auto other = other_model(factory, problem);
-    const std::string payload = payload_of(reference);
-    require(!payload.empty(), "save() wrote nothing");
-    const std::vector<std::size_t> cuts = {0, 1, payload.size() / 4, payload.size() / 2, 3 * payload.size() / 4,
-                                           payload.size() - 1};
-    int tried = 0;
-    for (const std::size_t cut : cuts) {
-        if (cut >= payload.size()) continue;
-        require_refused(*other, problem.batch, payload.substr(0, cut),
-                        fmt::format("payload cut to {} of {} bytes", cut, payload.size()));
-        ++tried;
-    }
-    return fmt::format("{} cuts -> ModelFileError, model unchanged", tried);
-}
-
-std::string check_trailing_bytes_refused(const Approximator& reference, const ModelFactory& factory,
-                                         const Problem& problem) {
-    auto other = other_model(factory, problem);
-    require_refused(*other, problem.batch, payload_of(reference) + std::string("\x01trailing", 9),
-                    "payload with 9 extra bytes");
-    return "extra bytes -> ModelFileError, model unchanged";
 }
 
 std::string check_nan_refused(const ModelFactory& factory, const Problem& problem) {

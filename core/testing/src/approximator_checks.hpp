@@ -26,11 +26,11 @@ std::string check_predict_and_vjp_vs_parts(const Approximator& model, const Prob
 std::string check_predict_batch_vs_predict_one(const Approximator& model, const Problem& problem,
                                                const ConformanceOptions& options);
 
-// The const methods under load.
+// The const methods under load (approximator_const_checks.cpp).
 std::string check_no_allocation(const Approximator& model, const Problem& problem);
 std::string check_thread_safety(const Approximator& model, const Problem& problem, const ConformanceOptions& options);
 
-// Model files and the plugin's save/load.
+// Model files and the plugin's save/load (approximator_file_checks.cpp).
 std::string check_save_load_round_trip(const Approximator& reference, const ModelFactory& factory,
                                        const ModelFiles& files, const Problem& problem);
 std::string check_refit_after_load(const ModelFactory& factory, const ModelFiles& files, const Problem& problem);

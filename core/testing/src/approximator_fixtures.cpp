@@ -75,6 +75,13 @@ double value_loss(const Approximator& model, const TrainingSet& data) {
     return (Y - data.targets).colwise().squaredNorm().mean();
 }
 
+Matrix predictions(const Approximator& model, const Matrix& X) {
+    Matrix Y(model.output_dim(), X.cols());
+    model.predict_batch(X, Y);
+    return Y;
+}
+
+
 Untrained build_untrained(const ModelFactory& factory, const Problem& problem) {
     const Index in = problem.in, out = problem.out;
     auto model = factory.make(factory.spec().seed);

@@ -68,6 +68,9 @@ private:
 /// Mean squared error of the model's predictions on `data`.
 double value_loss(const Approximator& model, const TrainingSet& data);
 
+/// The model's predictions for the columns of X.
+Matrix predictions(const Approximator& model, const Matrix& X);
+
 /// A model built with the checker's seed, with its value loss on
 /// `problem.train` before any fit: CheckFailed (the "construction" FAIL
 /// detail) if it reports the wrong dimensions or predicts NaN or infinity.
