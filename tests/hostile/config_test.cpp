@@ -207,3 +207,15 @@ TEST_CASE("a domain-theory cache folder that is a file is refused up front, nami
     INFO(r.outcome.err);
     CHECK(r.outcome.exit_code == 0);
 }
+
+TEST_CASE("train-domain-theory refuses a variant that has no domain theory, naming its arbitration", "[config]") {
+    ScratchDir dir("config-dt-induction");
+    write_file(dir / "exp.json", with_variants(quick_config(), {{"arbitration", {{"policy", "induction"}}}}).dump(2));
+    const auto before = snapshot(dir.path);
+    const auto outcome =
+        run(ebnn_program(), {"train-domain-theory", "exp.json", "--out", "dt", "--variant", "second"}, dir.path);
+    INFO("exit " << outcome.exit_code << "; stderr: " << outcome.err);
+    CHECK(outcome.exit_code == 2);
+    CHECK_THAT(outcome.err, StartsWith("ebnn: error: exp.json: /variants/1/arbitration/policy: "));
+    CHECK(snapshot(dir.path) == before);
+}
