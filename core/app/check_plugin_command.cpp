@@ -3,6 +3,8 @@
 // ebnn/environment_conformance.hpp for environments), as a readable report.
 // Exit 0: conforms; 1: checks failed; a plugin that cannot be found or
 // loaded, or --params that do not validate, are one error (exit 2).
+// --check NAME runs only the named checks: each tests alone what it tests
+// in the full run.
 #include <iostream>
 #include <memory>
 
