@@ -15,15 +15,6 @@ using nlohmann::json;
 
 namespace stages {
 
-void read_experiment_settings(ExperimentPlan& plan, const json& base) {
-    plan.name = base["name"].get<std::string>();
-    for (std::size_t i = 0; i < base["seeds"].size(); ++i)
-        plan.seeds.push_back(static_cast<std::uint64_t>(
-            checked_count<std::int64_t>(base["seeds"][i], plan.label + ": /seeds/" + std::to_string(i))));
-    plan.threads = checked_count<int>(base["threads"], plan.label + ": /threads");
-    plan.cache_dir = base["domain_theory"]["cache_dir"].get<std::string>();
-}
-
 json resolved_record(const MergedConfig& merged) {
     json variants = json::array();
     for (const auto& v : merged.variants) {

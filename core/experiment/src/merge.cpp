@@ -1,6 +1,7 @@
 // Stage 1 of parse_experiment: the document against the schema, defaults
 // filled in, every variant merged into the base and validated, variant
-// names that cannot share a run folder refused.
+// names that cannot share a run folder refused; the settings of the whole
+// experiment (name, seeds, threads, cache folder) read from the base.
 #include <string>
 
 #include "config_stages.hpp"
@@ -84,6 +85,15 @@ MergedConfig merge(const json& document, const std::string& label) {
         merged.variants.push_back(merge_variant(merged.base, entries[i], i, listed, label));
     check_names(merged.variants, label);
     return merged;
+}
+
+void read_experiment_settings(ExperimentPlan& plan, const json& base) {
+    plan.name = base["name"].get<std::string>();
+    for (std::size_t i = 0; i < base["seeds"].size(); ++i)
+        plan.seeds.push_back(static_cast<std::uint64_t>(
+            checked_count<std::int64_t>(base["seeds"][i], plan.label + ": /seeds/" + std::to_string(i))));
+    plan.threads = checked_count<int>(base["threads"], plan.label + ": /threads");
+    plan.cache_dir = base["domain_theory"]["cache_dir"].get<std::string>();
 }
 
 }  // namespace ebnn::experiment::stages

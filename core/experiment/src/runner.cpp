@@ -29,8 +29,8 @@ double seconds_since(Clock::time_point t0) {
 // ---- build the run --------------------------------------------------------
 
 /// Everything one run builds from the plan before it trains. The learner
-/// keeps references to the environment and the arbitration policy, so a
-/// BuiltRun is made in place and never moved.
+/// keeps references to the environment and the arbitration policy: both
+/// are held by pointer, so they stay where the learner saw them.
 struct BuiltRun {
     std::shared_ptr<Environment> env;
     std::unique_ptr<ArbitrationPolicy> arbitration;
