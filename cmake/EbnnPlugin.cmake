@@ -6,8 +6,8 @@
 # embeds the JSON Schema file as the string constant `ebnn_plugin_schema::text`
 # in the generated header <ebnn_plugin_schema.hpp>, so the exported schema and
 # the shipped file can never differ; unless NO_INSTALL, the file is installed
-# for readers as <datadir>/ebnn/schemas/plugins/<name>.schema.json. The generated header <ebnn_plugin_version.hpp> holds
-# `ebnn_plugin_build::version`: VERSION (default: the project's version) plus
+# for readers as <datadir>/ebnn/schemas/plugins/<name>.schema.json. The
+# generated header <ebnn_plugin_version.hpp> holds `ebnn_plugin_build::version`: VERSION (default: the project's version) plus
 # `git describe --dirty` of the plugin's sources, refreshed at every build;
 # pass it as the plugin's version, so a changed plugin never claims an old
 # version (result records and domain-theory caches key on it).
