@@ -18,7 +18,7 @@ std::vector<std::string> shipped() {
 
 }  // namespace
 
-TEST_CASE("every shipped plugin exports exactly the schema shipped in schemas/plugins") {
+TEST_CASE("every shipped plugin exports exactly the schema shipped beside its sources") {
     ebnn::PluginRegistry registry;
     REQUIRE(!shipped().empty());
     for (const auto& name : shipped()) {
@@ -27,7 +27,9 @@ TEST_CASE("every shipped plugin exports exactly the schema shipped in schemas/pl
         CHECK(info.name == name);
         CHECK(info.api_version == ebnn::kPluginApiVersion);
         CHECK(info.file.parent_path() == std::filesystem::path(EBNN_BINARY_DIR) / "plugins");
-        const auto file = std::filesystem::path(EBNN_SOURCE_DIR) / "schemas" / "plugins" / (name + ".schema.json");
+        const auto source = std::filesystem::path(EBNN_SOURCE_DIR);
+        auto file = source / "plugins" / name / (name + ".schema.json");
+        if (!std::filesystem::exists(file)) file = source / "environments" / name / (name + ".schema.json");
         REQUIRE(std::filesystem::exists(file));
         CHECK(info.parameter_schema == ebnn::load_json_file(file));
     }
