@@ -1,5 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <utility>
+#include <vector>
+
 #include "ebnn/chain.hpp"
 #include "ebnn/error.hpp"
 #include "ebnn/explanation.hpp"
@@ -87,6 +91,47 @@ TEST_CASE("a model domain theory explains with value, slope and error") {
     const auto e = theory.explain(x, Vector::Constant(1, truth));
     CHECK(e.value[0] == Approx(truth - 0.3));
     CHECK(e.delta == Approx(0.3));
-    CHECK(ebnn::relative_error(e.slope, f->jacobian_at(x)) < 1e-15);
+    CHECK(ebnn::relative_error(theory.slope(x), f->jacobian_at(x)) < 1e-15);
     CHECK_THROWS_AS(theory.explain(x, Vector::Zero(2)), ebnn::DimensionError);
+}
+
+TEST_CASE("a domain theory's analysis by pull-back is the cotangent times its slope, one VJP") {
+    ebnn::Rng rng(8);
+    auto f = sine(rng, 4, 3);
+    const ebnn::ModelDomainTheory theory(f);
+    const Vector x = random_matrix(rng, 3, 1).col(0), c = random_matrix(rng, 4, 1).col(0);
+    Vector pulled(3);
+    theory.pull_back(x, c, pulled);
+    CHECK(pulled == f->vjp_at(x, c));  // bit for bit: it is the model's VJP
+    CHECK(ebnn::relative_error(pulled, theory.slope(x).transpose() * c) < 1e-14);
+    Vector observed(4);
+    observed << 1.0, -2.0, 0.5, 0.0;
+    const Vector value = f->predict(x);
+    CHECK(theory.explain(x, observed).delta == Approx(std::sqrt((value - observed).squaredNorm() / 4.0)));
+    CHECK(ebnn::explanation_error(value, observed) == theory.explain(x, observed).delta);
+}
+
+TEST_CASE("select_outputs is a chain stage: the chosen outputs, and the VJP of the zero-padded cotangent") {
+    ebnn::Rng rng(9);
+    // Contiguous (an action model's sensation part), scattered, and more
+    // outputs than fit the stack buffer.
+    for (const auto& [outputs, indices] : std::vector<std::pair<ebnn::Index, std::vector<ebnn::Index>>>{
+             {5, {0, 1, 2, 3}}, {5, {4}}, {6, {5, 0, 3}}, {80, {1, 79, 40}}, {80, {10, 11, 12, 13, 14}}}) {
+        auto f = sine(rng, outputs, 3);
+        const auto part = ebnn::select_outputs(f, indices);
+        REQUIRE(part->input_dim() == 3);
+        REQUIRE(part->output_dim() == static_cast<ebnn::Index>(indices.size()));
+        check_against_finite_differences(*part, rng);
+        const Vector x = random_matrix(rng, 3, 1).col(0), v = random_matrix(rng, part->output_dim(), 1).col(0);
+        Vector padded = Vector::Zero(outputs);
+        for (std::size_t r = 0; r < indices.size(); ++r) padded[indices[r]] = v[static_cast<ebnn::Index>(r)];
+        CHECK(part->vjp_at(x, v) == f->vjp_at(x, padded));  // bit for bit
+        const Vector all = f->predict(x), y = part->predict(x);
+        for (std::size_t r = 0; r < indices.size(); ++r) CHECK(y[static_cast<ebnn::Index>(r)] == all[indices[r]]);
+    }
+    auto f = sine(rng, 3, 2);
+    CHECK_THROWS_AS(ebnn::select_outputs(f, {3}), ebnn::DimensionError);
+    CHECK_THROWS_AS(ebnn::select_outputs(f, {-1}), ebnn::DimensionError);
+    CHECK_THROWS_AS(ebnn::select_outputs(f, {1, 1}), ebnn::DimensionError);
+    CHECK_THROWS_AS(ebnn::select_outputs(nullptr, {0}), ebnn::DimensionError);
 }

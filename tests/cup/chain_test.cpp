@@ -69,9 +69,10 @@ TEST_CASE("a well-trained theory explains Fig. 1(a) and ignores color and is_exp
         CHECK(expl.delta < 0.1);
         if (!e.is_cup) continue;
         // Positive examples: relevant features of the proof matter, the rest not.
+        const Matrix analysis = theory.slope(x);
         const auto slope = [&](const char* name) {
             for (Index j = 0; j < kInputCount; ++j)
-                if (input_names()[static_cast<std::size_t>(j)] == name) return std::abs(expl.slope(0, j));
+                if (input_names()[static_cast<std::size_t>(j)] == name) return std::abs(analysis(0, j));
             FAIL(name);
             return 0.0;
         };

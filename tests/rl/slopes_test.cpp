@@ -12,6 +12,7 @@
 // away from ties, where its derivative is that of the arg-max action, a^).
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <memory>
 
 #include "ebnn/finite_difference.hpp"
@@ -140,4 +141,51 @@ TEST_CASE("delta modes: per step, or accumulated along the lambda chain") {
     CHECK(chain[2] == Approx(0.4));
     CHECK(chain[1] == Approx(0.2 + 0.45 * 0.4));
     CHECK(chain[0] == Approx(0.1 + 0.45 * (0.2 + 0.45 * 0.4)));
+}
+
+TEST_CASE("action models are a domain theory: transitions explained with delta, parts as chain stages") {
+    const World w = make_world();
+    const Vector s = (Vector(2) << 0.3, -0.6).finished();
+    const Vector s_next = (Vector(2) << 0.1, 0.2).finished();
+    for (int a = 0; a < 2; ++a) {
+        const Vector full = w.models->model(a).predict(s);
+        CHECK(w.models->sensation(a).predict(s) == full.head(2));
+        CHECK(w.models->payoff(a).predict(s)[0] == full[2]);
+        // Explaining s -> (s_next, r): the prediction of [s_next; r / payoff_scale] and its RMS error.
+        const Explanation e = w.models->explain(a, s, s_next, 1.5);
+        const Vector observed = (Vector(3) << 0.1, 0.2, 1.5 / kPayoffScale).finished();
+        CHECK(e.value == full);
+        CHECK(e.delta == Approx(std::sqrt((full - observed).squaredNorm() / 3.0)));
+        CHECK(w.models->transition_error(a, s, s_next, 1.5) == e.delta);
+        CHECK(w.models->theory(a).explain(s, observed).delta == e.delta);
+        // The parts' VJPs are f_a's VJP with the cotangent padded by zeros.
+        const Vector c = (Vector(2) << 0.7, -1.1).finished();
+        CHECK(w.models->sensation(a).vjp_at(s, c) == w.models->model(a).vjp_at(s, (Vector(3) << c, 0.0).finished()));
+        CHECK(w.models->payoff(a).vjp_at(s, Vector::Constant(1, kPayoffScale)) ==
+              w.models->model(a).vjp_at(s, (Vector(3) << 0.0, 0.0, kPayoffScale).finished()));
+    }
+}
+
+TEST_CASE("Eq. 7 is one VJP of f_a per step with the lookahead's cotangent, bit for bit") {
+    const World w = make_world();
+    const rl::TdSettings td{0.9, 0.7};
+    for (const bool terminated : {true, false}) {
+        const rl::Episode ep = rollout(w, {0, 1, 1, 0}, terminated);
+        const Matrix values = rl::episode_q_values(ep, w.q);
+        const Matrix g = rl::td_slopes(ep, values, w.q, *w.models, td);
+        const Index T = ep.length();
+        for (Index t = T - 1; t >= 0; --t) {
+            const auto& f = w.models->model(ep.actions[static_cast<std::size_t>(t)]);
+            Vector padded = Vector::Zero(3);
+            if (t == T - 1 && terminated) {
+                padded[2] = kPayoffScale;
+            } else {
+                Vector grad_q(2);
+                w.q.gradient(rl::greedy_action(values, t + 1), ep.states.col(t + 1), grad_q);
+                padded.head(2) = t == T - 1 ? Vector(td.gamma * grad_q)
+                                            : Vector(td.gamma * ((1.0 - td.lambda) * grad_q + td.lambda * g.col(t + 1)));
+            }
+            CHECK(g.col(t) == f.vjp_at(ep.states.col(t), padded));
+        }
+    }
 }

@@ -6,6 +6,10 @@
 
 namespace ebnn {
 
+double explanation_error(ConstVectorRef predicted, ConstVectorRef observed) {
+    return std::sqrt((predicted - observed).squaredNorm() / static_cast<double>(observed.size()));
+}
+
 ModelDomainTheory::ModelDomainTheory(std::shared_ptr<const DifferentiableModel> model)
     : model_(std::move(model)) {
     if (!model_) throw Error("ModelDomainTheory needs a model");
@@ -18,8 +22,7 @@ Explanation ModelDomainTheory::explain(ConstVectorRef x, ConstVectorRef observed
                              std::to_string(model_->output_dim()));
     Explanation e;
     e.value = model_->predict(x);
-    e.slope = model_->jacobian_at(x);
-    e.delta = std::sqrt((e.value - observed).squaredNorm() / static_cast<double>(observed.size()));
+    e.delta = explanation_error(e.value, observed);
     return e;
 }
 

@@ -1,8 +1,9 @@
 #include "ebnn/rl/action_models.hpp"
 
-#include <cmath>
+#include <numeric>
 #include <string>
 
+#include "ebnn/chain.hpp"
 #include "ebnn/error.hpp"
 
 namespace ebnn::rl {
@@ -12,6 +13,8 @@ ActionModels::ActionModels(std::vector<std::shared_ptr<const DifferentiableModel
     : models_(std::move(models)), obs_dim_(obs_dim), payoff_scale_(payoff_scale) {
     if (models_.empty()) throw DimensionError("a domain theory needs at least one action model");
     if (!(payoff_scale > 0.0)) throw ConfigError("payoff_scale must be positive");
+    std::vector<Index> sensations(static_cast<std::size_t>(obs_dim));
+    std::iota(sensations.begin(), sensations.end(), Index{0});
     for (std::size_t a = 0; a < models_.size(); ++a) {
         if (!models_[a]) throw Error("action model " + std::to_string(a) + " is missing");
         if (models_[a]->input_dim() != obs_dim || models_[a]->output_dim() != obs_dim + 1)
@@ -20,6 +23,9 @@ ActionModels::ActionModels(std::vector<std::shared_ptr<const DifferentiableModel
                                  std::to_string(models_[a]->output_dim()) + " values, expected " +
                                  std::to_string(obs_dim) + " -> " + std::to_string(obs_dim + 1) +
                                  " (next observation and pay-off)");
+        theories_.emplace_back(models_[a]);
+        sensation_.push_back(select_outputs(models_[a], sensations));
+        payoff_.push_back(select_outputs(models_[a], {obs_dim}));
     }
 }
 
@@ -28,25 +34,14 @@ void ActionModels::transition_target(ConstVectorRef s_next, double reward, Vecto
     out[obs_dim_] = reward / payoff_scale_;
 }
 
-double ActionModels::transition_error(int action, ConstVectorRef s, ConstVectorRef s_next,
-                                      double reward) const {
-    Vector predicted(obs_dim_ + 1), observed(obs_dim_ + 1);
-    model(action).predict_one(s, predicted);
+Explanation ActionModels::explain(int action, ConstVectorRef s, ConstVectorRef s_next, double reward) const {
+    Vector observed(obs_dim_ + 1);
     transition_target(s_next, reward, observed);
-    return std::sqrt((predicted - observed).squaredNorm() / static_cast<double>(obs_dim_ + 1));
+    return theory(action).explain(s, observed);
 }
 
-void ActionModels::sensation_vjp(int action, ConstVectorRef s, ConstVectorRef cot_sens, VectorRef scratch,
-                                 VectorRef out) const {
-    scratch.head(obs_dim_) = cot_sens;
-    scratch[obs_dim_] = 0.0;
-    model(action).vjp(s, scratch, out);
-}
-
-void ActionModels::payoff_gradient(int action, ConstVectorRef s, VectorRef scratch, VectorRef out) const {
-    scratch.setZero();
-    scratch[obs_dim_] = payoff_scale_;
-    model(action).vjp(s, scratch, out);
+double ActionModels::transition_error(int action, ConstVectorRef s, ConstVectorRef s_next, double reward) const {
+    return explain(action, s, s_next, reward).delta;
 }
 
 }  // namespace ebnn::rl

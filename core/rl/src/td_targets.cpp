@@ -30,19 +30,26 @@ Matrix td_slopes(const Episode& episode, const Matrix& q_values, const QFunction
     if (models.observation_dim() != n || q.observation_dim() != n)
         throw DimensionError("td_slopes: episode, Q and action models disagree on the observation size");
     Matrix g(n, T);
-    Vector grad_q(n), cot(n), scratch(n + 1);
+    Vector grad_q(n), cot(n);
+    // The pay-off in reward units is payoff_scale * f_a^pay-off: its slope is
+    // the pay-off part pulled back with the cotangent payoff_scale.
+    const Eigen::Matrix<double, 1, 1> reward_units(models.payoff_scale());
     for (Index t = T - 1; t >= 0; --t) {
         const int a = episode.actions[static_cast<std::size_t>(t)];
+        const auto s_t = episode.states.col(t);
         if (t == T - 1 && episode.terminated) {
-            models.payoff_gradient(a, episode.states.col(t), scratch, g.col(t));
+            models.payoff(a).vjp(s_t, reward_units, g.col(t));  // y_{T-1} = r_{T-1}, explained
             continue;
         }
+        // cot = d y_t / d s_{t+1}: the slope of Q at the observed s_{t+1},
+        // mixed with the lookahead's g_{t+1} as y_t mixes their values (Eq. 4).
         q.gradient(greedy_action(q_values, t + 1), episode.states.col(t + 1), grad_q);
         if (t == T - 1)
             cot = s.gamma * grad_q;  // g_T := dQ(s_T, a^)/ds
         else
             cot = s.gamma * ((1.0 - s.lambda) * grad_q + s.lambda * g.col(t + 1));
-        models.sensation_vjp(a, episode.states.col(t), cot, scratch, g.col(t));
+        // The chain Q(f_a^sens(s)): g_t = cot^T d f_a^sens / ds at s_t, one VJP.
+        models.sensation(a).vjp(s_t, cot, g.col(t));
     }
     return g;
 }
@@ -63,9 +70,9 @@ void record_step_errors(Episode& episode, const ActionModels& models) {
     const Index T = episode.length();
     episode.step_errors.resize(T);
     for (Index t = 0; t < T; ++t)
-        episode.step_errors[t] = models.transition_error(episode.actions[static_cast<std::size_t>(t)],
-                                                         episode.states.col(t), episode.states.col(t + 1),
-                                                         episode.rewards[t]);
+        episode.step_errors[t] = models.explain(episode.actions[static_cast<std::size_t>(t)], episode.states.col(t),
+                                                episode.states.col(t + 1), episode.rewards[t])
+                                     .delta;
 }
 
 }  // namespace ebnn::rl

@@ -54,7 +54,7 @@ double add_explanation_slopes(TrainingSet& data, const DomainTheory& theory, con
     double alpha_sum = 0.0;
     for (Index i = 0; i < data.size(); ++i) {
         const Explanation e = theory.explain(data.inputs.col(i), data.targets.col(i));  // explain
-        data.slope(i) = e.slope;                                                          // analyze
+        data.slope(i) = theory.slope(data.inputs.col(i));                                 // analyze
         data.slope_weights[i] = policy.alpha(e.delta);                                    // LOB* / static
         alpha_sum += data.slope_weights[i];
     }
@@ -136,9 +136,9 @@ ExperimentResults run_experiment(const CupConfig& config, PluginRegistry& regist
             }
             for (std::size_t k = 0; k < config.scenarios.size(); ++k) {
                 const auto& scenario = config.scenarios[k];
-                const ModelDomainTheory theory(scenario.theory == "strong" ? strong.chain : weak.chain);
                 TrainingSet data = values;
-                const double mean_alpha = add_explanation_slopes(data, theory, *policies[k]);
+                const double mean_alpha = add_explanation_slopes(
+                    data, (scenario.theory == "strong" ? strong : weak).domain_theory(), *policies[k]);
                 auto f = registry.create_approximator(config.target_net.approximator, spec, "target");
                 if (!f->supports_slopes())
                     throw ConfigError("target: approximator \"" + config.target_net.approximator +

@@ -24,10 +24,9 @@ void print_chain_explanation(std::ostream& out, const NeuralDomainTheory& theory
     theory.f2->predict_one(x, v2);
     z << v1[0], v2[0];
     theory.f3->predict_one(z, y);
-    Vector chain_value(1);
-    theory.chain->predict_one(x, chain_value);
-    Matrix slope(1, kInputCount);
-    theory.chain->jacobian(x, slope);
+    const ModelDomainTheory chain = theory.domain_theory();
+    const Explanation e = chain.explain(x, Vector::Constant(1, encode(example.is_cup)));  // explain
+    const Matrix slope = chain.slope(x);                                                   // analyze
     const Matrix numeric = numerical_jacobian(*theory.chain, x);
 
     out << fmt::format("explanation of Fig. 1(a) example {}: {}  (is_cup? {}, code {:.1f})\n", index,
@@ -37,7 +36,7 @@ void print_chain_explanation(std::ostream& out, const NeuralDomainTheory& theory
     out << fmt::format("  f2 holds_liquid(x)         = {:.3f}   (true concept: {})\n", v2[0],
                        holds_liquid(example.object) ? "yes" : "no");
     out << fmt::format("  f3 is_cup(f1(x), f2(x))    = {:.3f}   (the chain gives {:.3f}; delta = {:.3f})\n", y[0],
-                       chain_value[0], std::abs(chain_value[0] - encode(example.is_cup)));
+                       e.value[0], e.delta);
     Matrix j1(1, kInputCount), j2(1, kInputCount), j3(1, 2);
     theory.f1->jacobian(x, j1);
     theory.f2->jacobian(x, j2);

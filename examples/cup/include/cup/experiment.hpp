@@ -33,10 +33,11 @@ Metrics evaluate(const DifferentiableModel& model, const TestSet& test);
 /// Values only: inputs and is_cup codes.
 TrainingSet values_only(const std::vector<CupObject>& objects);
 
-/// EBNN's explain and analyze steps for every example of `data`: slope
-/// target = the derivative of the domain theory's explanation, weight
-/// alpha_i = policy.alpha(delta_i) with delta_i the explanation's error
-/// against the observed label. Returns the mean alpha.
+/// EBNN's explain and analyze steps for every example of `data`: the domain
+/// theory explains the example (delta_i, its error against the observed
+/// label), the analysis gives the slope target (theory.slope, the Jacobian of
+/// the explanation), and alpha_i = policy.alpha(delta_i) weighs it. Returns
+/// the mean alpha.
 double add_explanation_slopes(TrainingSet& data, const DomainTheory& theory, const ArbitrationPolicy& policy);
 
 struct Summary {

@@ -4,12 +4,19 @@
 // sensation s_{t+1} (f_a^sens, the first obs_dim outputs) and the pay-off
 // (f_a^pay-off, the last output).
 //
+// In the vocabulary of ebl (explanation.hpp, chain.hpp): f_a is a domain
+// theory that explains a transition s_t -> (s_{t+1}, r_t), with delta its
+// error; its two parts are chain stages, select_outputs of f_a, so that the
+// slope of Eq. 7 is the chain Q(f_a^sens(s)) pulled back by one VJP each.
+//
 // The pay-off output is learned in units of r / payoff_scale, so that it is
-// commensurate with the sensations when errors are averaged into delta;
-// values() and payoff_gradient() speak reward units again.
+// commensurate with the sensations when errors are averaged into delta; the
+// slope of the pay-off in reward units is payoff(a) pulled back with the
+// cotangent payoff_scale.
 #include <memory>
 #include <vector>
 
+#include "ebnn/explanation.hpp"
 #include "ebnn/model.hpp"
 
 namespace ebnn::rl {
@@ -24,29 +31,33 @@ public:
     int action_count() const { return static_cast<int>(models_.size()); }
     Index observation_dim() const { return obs_dim_; }
     double payoff_scale() const { return payoff_scale_; }
-    const DifferentiableModel& model(int action) const { return *models_[static_cast<std::size_t>(action)]; }
-    const std::shared_ptr<const DifferentiableModel>& model_ptr(int action) const {
-        return models_[static_cast<std::size_t>(action)];
-    }
+    const DifferentiableModel& model(int action) const { return *models_[index(action)]; }
+    const std::shared_ptr<const DifferentiableModel>& model_ptr(int action) const { return models_[index(action)]; }
+
+    /// f_a as an ebl domain theory: it explains s by the model-unit target
+    /// [s_next; r / payoff_scale] (transition_target).
+    const DomainTheory& theory(int action) const { return theories_[index(action)]; }
+    /// f_a^sens: obs_dim -> obs_dim, the predicted next sensation (a chain stage).
+    const DifferentiableModel& sensation(int action) const { return *sensation_[index(action)]; }
+    /// f_a^pay-off: obs_dim -> 1, the predicted pay-off in model units (a chain stage).
+    const DifferentiableModel& payoff(int action) const { return *payoff_[index(action)]; }
 
     /// Model-unit target of a transition: [s_next; r / payoff_scale].
     void transition_target(ConstVectorRef s_next, double reward, VectorRef out) const;
 
-    /// delta of one transition: RMS over the obs_dim + 1 outputs of
-    /// f_a(s) - [s_next; r / payoff_scale] (model units; paper Sec. 2.4).
+    /// The explanation of the transition s -a-> (s_next, reward) by f_a: the
+    /// predicted [s_next; r / payoff_scale] and delta, its RMS error over the
+    /// obs_dim + 1 outputs (model units; paper Sec. 2.4).
+    Explanation explain(int action, ConstVectorRef s, ConstVectorRef s_next, double reward) const;
+
+    /// delta of one transition: explain(...).delta.
     double transition_error(int action, ConstVectorRef s, ConstVectorRef s_next, double reward) const;
 
-    /// out = [cot_sens; 0]^T J_{f_a^sens}(s): one VJP, the pay-off output gets
-    /// a zero cotangent. `scratch` has size obs_dim + 1 (caller-owned, so the
-    /// hot path does not allocate).
-    void sensation_vjp(int action, ConstVectorRef s, ConstVectorRef cot_sens, VectorRef scratch,
-                       VectorRef out) const;
-
-    /// out = d f_a^pay-off / d s at s, in reward units (one VJP with e_payoff).
-    void payoff_gradient(int action, ConstVectorRef s, VectorRef scratch, VectorRef out) const;
-
 private:
+    static std::size_t index(int action) { return static_cast<std::size_t>(action); }
     std::vector<std::shared_ptr<const DifferentiableModel>> models_;
+    std::vector<ModelDomainTheory> theories_;
+    std::vector<std::shared_ptr<const DifferentiableModel>> sensation_, payoff_;
     Index obs_dim_;
     double payoff_scale_;
 };

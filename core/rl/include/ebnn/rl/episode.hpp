@@ -15,8 +15,8 @@ struct Episode {
     /// the actual pay-off. Otherwise the episode was cut (truncated), and its
     /// last target bootstraps from Q(s_T, .).
     bool terminated = false;
-    /// Domain-theory error of each step's transition (see ActionModels::
-    /// transition_error), size T; empty without a domain theory.
+    /// delta of the domain theory's explanation of each step's transition
+    /// (ActionModels::explain), size T; empty without a domain theory.
     Vector step_errors;
 
     Index length() const { return static_cast<Index>(actions.size()); }
