@@ -28,20 +28,32 @@ bool is_race_check(const std::string& name) {
     return std::find(kRaceChecks.begin(), kRaceChecks.end(), name) != kRaceChecks.end();
 }
 
-/// Every check of `full` (and of `again`, a second full run) run alone by
-/// `run_only` gives the same result.
-template <class RunOnly>
-void require_same_alone(const ebnn::ConformanceReport& full, const ebnn::ConformanceReport& again,
-                        const std::vector<std::string>& names, RunOnly&& run_only) {
-    REQUIRE(full.checks.size() == names.size());
-    for (const auto& name : names) {
-        const ebnn::ConformanceReport alone = run_only(name);
-        INFO("check '" << name << "' alone:\n" << alone.format() << "in the full run:\n" << full.format());
-        REQUIRE(alone.checks.size() == 1);
-        CHECK(alone.checks[0].name == name);
-        CHECK(alone.checks[0].passed == full.at(name).passed);
-        const bool stable = !is_race_check(name) && full.at(name).detail == again.at(name).detail;
-        if (stable) CHECK(alone.checks[0].detail == full.at(name).detail);
+/// For each defect of test plugin `plugin`: every check of `names` run alone
+/// by `checker` (check_approximator_plugin or check_environment_plugin)
+/// gives the verdict, and where stable the detail, of the full run.
+template <class Options>
+void require_each_alone_as_in_full_run(
+    const std::string& plugin, const std::vector<std::string>& defects, const std::vector<std::string>& names,
+    ebnn::ConformanceReport (*checker)(ebnn::PluginRegistry&, const std::string&, const Options&)) {
+    ebnn::PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
+    for (const auto& defect : defects) {
+        INFO("defect " << defect);
+        Options options;
+        options.params = {{"defect", defect}};
+        options.race_seconds = kRaceSeconds;
+        const auto full = checker(registry, plugin, options), again = checker(registry, plugin, options);
+        REQUIRE(full.checks.size() == names.size());
+        for (const auto& name : names) {
+            Options one = options;
+            one.only = {name};
+            const ebnn::ConformanceReport alone = checker(registry, plugin, one);
+            INFO("check '" << name << "' alone:\n" << alone.format() << "in the full run:\n" << full.format());
+            REQUIRE(alone.checks.size() == 1);
+            CHECK(alone.checks[0].name == name);
+            CHECK(alone.checks[0].passed == full.at(name).passed);
+            const bool stable = !is_race_check(name) && full.at(name).detail == again.at(name).detail;
+            if (stable) CHECK(alone.checks[0].detail == full.at(name).detail);
+        }
     }
 }
 
@@ -49,47 +61,21 @@ void require_same_alone(const ebnn::ConformanceReport& full, const ebnn::Conform
 
 TEST_CASE("an approximator check run alone gives the verdict of the full run", "[sdk][independence]") {
     // Every defect of sdk-faulty (faulty.schema.json), and none.
-    const std::vector<std::string> defects = {
-        "none",          "vjp",           "jacobian",         "batch",          "batch_stride",
-        "predict_and_vjp", "nondeterministic", "no_fit",       "slopes_ignored", "save_inexact",
-        "load_not_strong", "load_trailing", "accepts_nan",      "accepts_wrong_size", "thread_dependent",
-        "vjp_allocates", "vjp_race",      "refit_state",      "nan_q"};
-    ebnn::PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
-    for (const auto& defect : defects) {
-        INFO("defect " << defect);
-        ebnn::ConformanceOptions options;
-        options.params = {{"defect", defect}};
-        options.race_seconds = kRaceSeconds;
-        const auto full = ebnn::check_approximator_plugin(registry, "sdk-faulty", options);
-        const auto again = ebnn::check_approximator_plugin(registry, "sdk-faulty", options);
-        require_same_alone(full, again, ebnn::conformance_check_names(), [&](const std::string& name) {
-            ebnn::ConformanceOptions one = options;
-            one.only = {name};
-            return ebnn::check_approximator_plugin(registry, "sdk-faulty", one);
-        });
-    }
+    require_each_alone_as_in_full_run<ebnn::ConformanceOptions>(
+        "sdk-faulty",
+        {"none", "vjp", "jacobian", "batch", "batch_stride", "predict_and_vjp", "nondeterministic", "no_fit",
+         "slopes_ignored", "save_inexact", "load_not_strong", "load_trailing", "accepts_nan", "accepts_wrong_size",
+         "thread_dependent", "vjp_allocates", "vjp_race", "refit_state", "nan_q"},
+        ebnn::conformance_check_names(), &ebnn::check_approximator_plugin);
 }
 
 TEST_CASE("an environment check run alone gives the verdict of the full run", "[sdk][env][independence]") {
     // Every defect of sdk-faulty-env (faulty_env.schema.json), and none.
-    const std::vector<std::string> defects = {
-        "none",          "no_actions",        "reset_ignores_seed", "reset_nondeterministic",
-        "observation_size", "observation_nan", "accepts_bad_action", "both_flags",
-        "ignores_cap",   "step_after_end",    "thread_race"};
-    ebnn::PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
-    for (const auto& defect : defects) {
-        INFO("defect " << defect);
-        ebnn::EnvironmentConformanceOptions options;
-        options.params = {{"defect", defect}};
-        options.race_seconds = kRaceSeconds;
-        const auto full = ebnn::check_environment_plugin(registry, "sdk-faulty-env", options);
-        const auto again = ebnn::check_environment_plugin(registry, "sdk-faulty-env", options);
-        require_same_alone(full, again, ebnn::environment_check_names(), [&](const std::string& name) {
-            ebnn::EnvironmentConformanceOptions one = options;
-            one.only = {name};
-            return ebnn::check_environment_plugin(registry, "sdk-faulty-env", one);
-        });
-    }
+    require_each_alone_as_in_full_run<ebnn::EnvironmentConformanceOptions>(
+        "sdk-faulty-env",
+        {"none", "no_actions", "reset_ignores_seed", "reset_nondeterministic", "observation_size", "observation_nan",
+         "accepts_bad_action", "both_flags", "ignores_cap", "step_after_end", "thread_race"},
+        ebnn::environment_check_names(), &ebnn::check_environment_plugin);
 }
 
 TEST_CASE("a selection runs its checks in the table's order; an unknown name is one error", "[sdk][independence]") {
