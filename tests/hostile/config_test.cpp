@@ -219,3 +219,8 @@ TEST_CASE("train-domain-theory refuses a variant that has no domain theory, nami
     CHECK_THAT(outcome.err, StartsWith("ebnn: error: exp.json: /variants/1/arbitration/policy: "));
     CHECK(snapshot(dir.path) == before);
 }
+
+TEST_CASE("a variant's own domain-theory cache_dir, which a run would ignore, is refused", "[config]") {
+    check_refused(with_variants(quick_config(), {{"domain_theory", {{"cache_dir", "elsewhere"}}}}),
+                  "/variants/1/domain_theory/cache_dir", "one folder for the whole experiment");
+}

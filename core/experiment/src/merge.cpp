@@ -58,6 +58,19 @@ void check_names(const std::vector<MergedVariant>& variants, const std::string& 
         }
 }
 
+// A run has one domain-theory cache (see the runner): a variant's own
+// cache_dir would be ignored without a word.
+void check_cache_dirs(const MergedConfig& merged, const std::string& label) {
+    const json& base = merged.base["domain_theory"]["cache_dir"];
+    for (std::size_t i = 0; i < merged.variants.size(); ++i) {
+        const json& own = merged.variants[i].overrides.value("domain_theory", json::object());
+        if (own.is_object() && own.contains("cache_dir") && own["cache_dir"] != base)
+            throw ConfigError(label + ": /variants/" + std::to_string(i) +
+                              "/domain_theory/cache_dir: the domain-theory cache is one folder for the whole "
+                              "experiment; set it in /domain_theory/cache_dir");
+    }
+}
+
 }  // namespace
 
 std::string MergedVariant::at(const std::string& block, const std::string& key) const {
@@ -84,6 +97,7 @@ MergedConfig merge(const json& document, const std::string& label) {
     for (std::size_t i = 0; i < entries.size(); ++i)
         merged.variants.push_back(merge_variant(merged.base, entries[i], i, listed, label));
     check_names(merged.variants, label);
+    check_cache_dirs(merged, label);
     return merged;
 }
 
