@@ -79,3 +79,18 @@ TEST_CASE("check-plugin: inside the ebnn program, an allocating vjp fails the al
     CHECK(fine.exit_code == 0);
     CHECK_THAT(fine.out, Contains("PASS  no allocation in const methods") && !Contains("not measured"));
 }
+
+TEST_CASE("check-plugin: --check runs the named checks alone; an unknown name is one error listing the valid ones") {
+    ScratchDir dir("check-only");
+    const auto one = check_plugin(dir, {"sdk-faulty-env", "--params", R"({"defect": "ignores_cap"})",
+                                        "--check", "step cap"});
+    INFO(one.out << one.err);
+    CHECK(one.exit_code == 1);
+    CHECK_THAT(one.out, Contains("FAIL  step cap") && !Contains("reset determinism"));
+    const auto unknown = check_plugin(dir, {"sdk-faulty", "--check", "no such check"});
+    INFO(unknown.out << unknown.err);
+    CHECK(unknown.exit_code == 2);
+    CHECK_THAT(unknown.err, StartsWith("ebnn: error: ") && Contains("no such check") && Contains("value fit"));
+    CHECK_THAT(unknown.out, !Contains("PASS") && !Contains("FAIL"));
+    CHECK(snapshot(dir.path).empty());
+}
