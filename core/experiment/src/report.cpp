@@ -1,6 +1,7 @@
 #include "ebnn/experiment/report.hpp"
 
 #include <algorithm>
+#include <iterator>
 
 #include <fmt/format.h>
 
@@ -65,39 +66,48 @@ json condition_means(const std::vector<const RunResult*>& runs) {
     return out;
 }
 
-// One variant's entry of the summary: its settings, the means over its runs, each run.
-json variant_summary(const VariantPlan& v, const std::vector<RunResult>& runs) {
+// The measures of run_summary that the summary averages over a variant's runs.
+constexpr const char* kMeanMeasures[] = {"mean_test_success", "final_test_success", "final_test_mean_steps",
+                                         "mean_alpha"};
+
+// One variant's runs (in order), their summaries and the sums of their measures.
+struct VariantRuns {
+    std::vector<const RunResult*> runs;
     json per_run = json::array();
-    double sums[4] = {0, 0, 0, 0}, rms = 0, secs = 0;
-    int n = 0, n_rms = 0;
-    std::vector<const RunResult*> own;
+    double sums[std::size(kMeanMeasures)] = {};
+    double rms = 0, seconds = 0;
+    int rms_runs = 0;
+};
+
+VariantRuns runs_of(const VariantPlan& v, const std::vector<RunResult>& runs) {
+    VariantRuns out;
     for (const auto& r : runs) {
         if (r.variant != v.name) continue;
-        own.push_back(&r);
+        out.runs.push_back(&r);
         const json s = run_summary(r);
-        per_run.push_back(s);
-        sums[0] += s["mean_test_success"].get<double>();
-        sums[1] += s["final_test_success"].get<double>();
-        sums[2] += s["final_test_mean_steps"].get<double>();
-        sums[3] += s["mean_alpha"].get<double>();
-        if (r.domain_theory_rms >= 0) rms += r.domain_theory_rms, ++n_rms;
-        secs += r.seconds;
-        ++n;
+        out.per_run.push_back(s);
+        for (std::size_t k = 0; k < std::size(kMeanMeasures); ++k) out.sums[k] += s[kMeanMeasures[k]].get<double>();
+        if (r.domain_theory_rms >= 0) out.rms += r.domain_theory_rms, ++out.rms_runs;
+        out.seconds += r.seconds;
     }
+    return out;
+}
+
+// One variant's entry of the summary: its settings, the means over its runs, each run.
+json variant_summary(const VariantPlan& v, const std::vector<RunResult>& runs) {
+    const VariantRuns own = runs_of(v, runs);
+    const int n = static_cast<int>(own.runs.size());
     const double d = n > 0 ? n : 1;
     json entry = {{"name", v.name},
                   {"arbitration", make_arbitration(v.arbitration)->describe()},
                   {"q_function", v.q_function.plugin},
                   {"episodes", v.episodes},
-                  {"runs", n},
-                  {"mean_test_success", sums[0] / d},
-                  {"final_test_success", sums[1] / d},
-                  {"final_test_mean_steps", sums[2] / d},
-                  {"mean_alpha", sums[3] / d},
-                  {"domain_theory_rms", n_rms > 0 ? json(rms / n_rms) : json()},
-                  {"seconds", secs},
-                  {"per_run", per_run}};
-    if (const json means = condition_means(own); !means.empty()) entry["conditions"] = means;
+                  {"runs", n}};
+    for (std::size_t k = 0; k < std::size(kMeanMeasures); ++k) entry[kMeanMeasures[k]] = own.sums[k] / d;
+    entry["domain_theory_rms"] = own.rms_runs > 0 ? json(own.rms / own.rms_runs) : json();
+    entry["seconds"] = own.seconds;
+    entry["per_run"] = own.per_run;
+    if (const json means = condition_means(own.runs); !means.empty()) entry["conditions"] = means;
     return entry;
 }
 
