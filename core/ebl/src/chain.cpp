@@ -153,11 +153,12 @@ class OutputSelection final : public DifferentiableModel {
 public:
     OutputSelection(ModelPtr model, std::vector<Index> indices) : model_(std::move(model)), indices_(std::move(indices)) {
         if (!model_) throw DimensionError("select_outputs: the model is null");
-        std::vector<bool> taken(static_cast<std::size_t>(model_->output_dim()), false);
+        outputs_ = model_->output_dim();
+        std::vector<bool> taken(static_cast<std::size_t>(outputs_), false);
         for (Index i : indices_) {
-            if (i < 0 || i >= model_->output_dim())
+            if (i < 0 || i >= outputs_)
                 throw DimensionError("select_outputs: index " + std::to_string(i) +
-                                     " is outside an output of size " + std::to_string(model_->output_dim()));
+                                     " is outside an output of size " + std::to_string(outputs_));
             if (taken[static_cast<std::size_t>(i)])
                 throw DimensionError("select_outputs: index " + std::to_string(i) + " is selected twice");
             taken[static_cast<std::size_t>(i)] = true;
@@ -169,7 +170,7 @@ public:
     Index output_dim() const override { return static_cast<Index>(indices_.size()); }
 
     void predict_batch(ConstMatrixRef X, MatrixRef Y) const override {
-        Matrix all(model_->output_dim(), X.cols());
+        Matrix all(outputs_, X.cols());
         model_->predict_batch(X, all);
         for (std::size_t r = 0; r < indices_.size(); ++r) Y.row(static_cast<Index>(r)) = all.row(indices_[r]);
     }
@@ -177,7 +178,7 @@ public:
         with_padded(v, [&](ConstVectorRef padded) { model_->vjp(x, padded, out); });
     }
     void predict_and_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef y, VectorRef out) const override {
-        Vector all(model_->output_dim());
+        Vector all(outputs_);
         with_padded(v, [&](ConstVectorRef padded) { model_->predict_and_vjp(x, padded, all, out); });
         for (std::size_t r = 0; r < indices_.size(); ++r) y[static_cast<Index>(r)] = all[indices_[r]];
     }
@@ -192,25 +193,33 @@ private:
     /// v at the selected outputs, 0 at the others.
     template <class Use>
     void with_padded(ConstVectorRef v, Use&& use) const {
-        const Index m = model_->output_dim();
-        std::array<double, kStackOutputs> stack;
-        Vector heap;
-        if (m > kStackOutputs) heap.resize(m);
-        Eigen::Map<Vector> padded(m > kStackOutputs ? heap.data() : stack.data(), m);
+        if (outputs_ <= kStackOutputs) {
+            std::array<double, kStackOutputs> stack;
+            Eigen::Map<Vector> padded(stack.data(), outputs_);
+            pad(v, padded);
+            use(padded);
+        } else {
+            Vector padded(outputs_);
+            pad(v, padded);
+            use(padded);
+        }
+    }
+
+    void pad(ConstVectorRef v, VectorRef padded) const {
         if (contiguous_) {
             const Index first = indices_.empty() ? 0 : indices_.front(), k = v.size();
             padded.head(first).setZero();
             padded.segment(first, k) = v;
-            padded.tail(m - first - k).setZero();
+            padded.tail(outputs_ - first - k).setZero();
         } else {
             padded.setZero();
             for (std::size_t r = 0; r < indices_.size(); ++r) padded[indices_[r]] = v[static_cast<Index>(r)];
         }
-        use(padded);
     }
 
     ModelPtr model_;
     std::vector<Index> indices_;
+    Index outputs_ = 0;  ///< model_->output_dim(), not asked again on every VJP
     bool contiguous_ = false;
 };
 

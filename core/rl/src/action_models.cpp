@@ -37,7 +37,7 @@ void ActionModels::transition_target(ConstVectorRef s_next, double reward, Vecto
 Explanation ActionModels::explain(int action, ConstVectorRef s, ConstVectorRef s_next, double reward) const {
     Vector observed(obs_dim_ + 1);
     transition_target(s_next, reward, observed);
-    return theory(action).explain(s, observed);
+    return theories_[index(action)].explain(s, observed);  // ModelDomainTheory is final: a direct call
 }
 
 double ActionModels::transition_error(int action, ConstVectorRef s, ConstVectorRef s_next, double reward) const {

@@ -12,6 +12,7 @@
 // vector-Jacobian product, the Jacobian is never formed. That is how a theory
 // with many outputs is analysed when only a combination of its outputs is the
 // target, e.g. an action model's predicted next sensation chained into Q (Eq. 7).
+#include <cmath>
 #include <memory>
 
 #include "ebnn/model.hpp"
@@ -24,7 +25,9 @@ struct Explanation {
 };
 
 /// delta: the RMS over outputs of predicted - observed.
-double explanation_error(ConstVectorRef predicted, ConstVectorRef observed);
+inline double explanation_error(ConstVectorRef predicted, ConstVectorRef observed) {
+    return std::sqrt((predicted - observed).squaredNorm() / static_cast<double>(observed.size()));
+}
 
 class DomainTheory {
 public:
@@ -46,8 +49,8 @@ class ModelDomainTheory final : public DomainTheory {
 public:
     explicit ModelDomainTheory(std::shared_ptr<const DifferentiableModel> model);
     const DifferentiableModel& model() const { return *model_; }
-    Index input_dim() const override { return model_->input_dim(); }
-    Index output_dim() const override { return model_->output_dim(); }
+    Index input_dim() const override { return input_dim_; }
+    Index output_dim() const override { return output_dim_; }
     Explanation explain(ConstVectorRef x, ConstVectorRef observed) const override;
     void pull_back(ConstVectorRef x, ConstVectorRef cotangent, VectorRef out) const override {
         model_->vjp(x, cotangent, out);
@@ -56,6 +59,9 @@ public:
 
 private:
     std::shared_ptr<const DifferentiableModel> model_;
+    // The model's sizes, asked once: explaining every step of every episode
+    // (rl::record_step_errors) should cost no more than the model's forward pass.
+    Index input_dim_, output_dim_;
 };
 
 }  // namespace ebnn
