@@ -109,6 +109,12 @@ TEST_CASE("a domain theory's analysis by pull-back is the cotangent times its sl
     const Vector value = f->predict(x);
     CHECK(theory.explain(x, observed).delta == Approx(std::sqrt((value - observed).squaredNorm() / 4.0)));
     CHECK(ebnn::explanation_error(value, observed) == theory.explain(x, observed).delta);
+    Vector into(4);
+    CHECK(theory.explain_into(x, observed, into) == theory.explain(x, observed).delta);
+    CHECK(into == value);
+    Vector too_short(3);
+    CHECK_THROWS_AS(theory.explain_into(x, observed, too_short), ebnn::DimensionError);
+    CHECK_THROWS_AS(theory.explain(Vector::Zero(2), observed), ebnn::DimensionError);
 }
 
 TEST_CASE("select_outputs is a chain stage: the chosen outputs, and the VJP of the zero-padded cotangent") {

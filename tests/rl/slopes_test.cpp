@@ -158,6 +158,10 @@ TEST_CASE("action models are a domain theory: transitions explained with delta, 
         CHECK(e.delta == Approx(std::sqrt((full - observed).squaredNorm() / 3.0)));
         CHECK(w.models->transition_error(a, s, s_next, 1.5) == e.delta);
         CHECK(w.models->theory(a).explain(s, observed).delta == e.delta);
+        Vector observed_into(3), value_into(3);
+        CHECK(w.models->explain_into(a, s, s_next, 1.5, observed_into, value_into) == e.delta);
+        CHECK(observed_into == observed);
+        CHECK(value_into == full);
         // The parts' VJPs are f_a's VJP with the cotangent padded by zeros.
         const Vector c = (Vector(2) << 0.7, -1.1).finished();
         CHECK(w.models->sensation(a).vjp_at(s, c) == w.models->model(a).vjp_at(s, (Vector(3) << c, 0.0).finished()));

@@ -36,8 +36,15 @@ void ActionModels::transition_target(ConstVectorRef s_next, double reward, Vecto
 
 Explanation ActionModels::explain(int action, ConstVectorRef s, ConstVectorRef s_next, double reward) const {
     Vector observed(obs_dim_ + 1);
+    Explanation e{Vector(obs_dim_ + 1), 0.0};
+    e.delta = explain_into(action, s, s_next, reward, observed, e.value);
+    return e;
+}
+
+double ActionModels::explain_into(int action, ConstVectorRef s, ConstVectorRef s_next, double reward,
+                                  VectorRef observed, VectorRef value) const {
     transition_target(s_next, reward, observed);
-    return theories_[index(action)].explain(s, observed);  // ModelDomainTheory is final: a direct call
+    return theories_[index(action)].explain_into(s, observed, value);  // ModelDomainTheory is final: a direct call
 }
 
 double ActionModels::transition_error(int action, ConstVectorRef s, ConstVectorRef s_next, double reward) const {

@@ -69,10 +69,10 @@ Vector explanation_errors(const Episode& episode, DeltaMode mode, const TdSettin
 void record_step_errors(Episode& episode, const ActionModels& models) {
     const Index T = episode.length();
     episode.step_errors.resize(T);
+    Vector observed(models.observation_dim() + 1), predicted(models.observation_dim() + 1);
     for (Index t = 0; t < T; ++t)
-        episode.step_errors[t] = models.explain(episode.actions[static_cast<std::size_t>(t)], episode.states.col(t),
-                                                episode.states.col(t + 1), episode.rewards[t])
-                                     .delta;
+        episode.step_errors[t] = models.explain_into(episode.actions[static_cast<std::size_t>(t)], episode.states.col(t),
+                                                     episode.states.col(t + 1), episode.rewards[t], observed, predicted);
 }
 
 }  // namespace ebnn::rl

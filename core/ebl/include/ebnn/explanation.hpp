@@ -35,7 +35,11 @@ public:
     virtual Index input_dim() const = 0;
     virtual Index output_dim() const = 0;
     /// Explain example x whose observed target is `observed`.
-    virtual Explanation explain(ConstVectorRef x, ConstVectorRef observed) const = 0;
+    Explanation explain(ConstVectorRef x, ConstVectorRef observed) const;
+    /// The same into caller-owned storage, for explaining every step of many
+    /// episodes without allocating: value (output_dim) = the prediction;
+    /// returns delta. Throws DimensionError when x or observed do not fit.
+    virtual double explain_into(ConstVectorRef x, ConstVectorRef observed, VectorRef value) const = 0;
     /// Analyze, one VJP: out (input_dim) = cotangent^T d value / dx at x.
     virtual void pull_back(ConstVectorRef x, ConstVectorRef cotangent, VectorRef out) const = 0;
     /// Analyze, the whole Jacobian: output_dim x input_dim d value / dx at x.
@@ -51,7 +55,7 @@ public:
     const DifferentiableModel& model() const { return *model_; }
     Index input_dim() const override { return input_dim_; }
     Index output_dim() const override { return output_dim_; }
-    Explanation explain(ConstVectorRef x, ConstVectorRef observed) const override;
+    double explain_into(ConstVectorRef x, ConstVectorRef observed, VectorRef value) const override;
     void pull_back(ConstVectorRef x, ConstVectorRef cotangent, VectorRef out) const override {
         model_->vjp(x, cotangent, out);
     }

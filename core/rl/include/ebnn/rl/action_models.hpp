@@ -50,6 +50,11 @@ public:
     /// obs_dim + 1 outputs (model units; paper Sec. 2.4).
     Explanation explain(int action, ConstVectorRef s, ConstVectorRef s_next, double reward) const;
 
+    /// explain() into caller-owned storage (observed and value of size
+    /// obs_dim + 1): returns delta and leaves the prediction in value.
+    double explain_into(int action, ConstVectorRef s, ConstVectorRef s_next, double reward, VectorRef observed,
+                        VectorRef value) const;
+
     /// delta of one transition: explain(...).delta.
     double transition_error(int action, ConstVectorRef s, ConstVectorRef s_next, double reward) const;
 
