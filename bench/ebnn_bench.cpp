@@ -12,7 +12,6 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -22,6 +21,7 @@
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
 #include "ebnn/training_set.hpp"
+#include "guarded_main.hpp"
 #include "measure.hpp"
 
 namespace ebnn::bench {
@@ -185,11 +185,4 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace ebnn::bench
 
-int main(int argc, char** argv) {
-    try {
-        return ebnn::bench::run(argc, argv);
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "ebnn-bench: error: %s\n", e.what());
-        return 1;
-    }
-}
+int main(int argc, char** argv) { return ebnn::bench::guarded_main("ebnn-bench", ebnn::bench::run, argc, argv); }

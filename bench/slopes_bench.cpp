@@ -20,7 +20,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -30,6 +29,7 @@
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
 #include "ebnn/rl/td_targets.hpp"
+#include "guarded_main.hpp"
 #include "measure.hpp"
 
 namespace ebnn::bench {
@@ -150,7 +150,7 @@ int run(int argc, char** argv) {
     double seconds = 0.5;
     int episodes = 100;
     app.add_option("--seconds", seconds, "Timed seconds per cell")->check(CLI::PositiveNumber);
-    app.add_option("--episodes", episodes, "Random-policy episodes per world")->check(CLI::PositiveNumber);
+    app.add_option("--episodes", episodes, "Random-policy episodes per world")->check(CLI::Range(1, 1000000));
     app.add_option("--clock", clock, "cpu: process CPU time (default; ignores other jobs' load), wall: wall time")
         ->check(CLI::IsMember({"cpu", "wall"}));
     app.add_option("--filter", filter, "Only cells whose 'world/q/op' contains this text");
@@ -224,11 +224,4 @@ int run(int argc, char** argv) {
 }  // namespace
 }  // namespace ebnn::bench
 
-int main(int argc, char** argv) {
-    try {
-        return ebnn::bench::run(argc, argv);
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "ebnn-slopes-bench: error: %s\n", e.what());
-        return 1;
-    }
-}
+int main(int argc, char** argv) { return ebnn::bench::guarded_main("ebnn-slopes-bench", ebnn::bench::run, argc, argv); }
