@@ -1,7 +1,5 @@
 #include "ebnn/chain.hpp"
 
-#include <algorithm>
-#include <array>
 #include <numeric>
 #include <string>
 
@@ -149,80 +147,6 @@ private:
     std::vector<Index> indices_;
 };
 
-class OutputSelection final : public DifferentiableModel {
-public:
-    OutputSelection(ModelPtr model, std::vector<Index> indices) : model_(std::move(model)), indices_(std::move(indices)) {
-        if (!model_) throw DimensionError("select_outputs: the model is null");
-        outputs_ = model_->output_dim();
-        std::vector<bool> taken(static_cast<std::size_t>(outputs_), false);
-        for (Index i : indices_) {
-            if (i < 0 || i >= outputs_)
-                throw DimensionError("select_outputs: index " + std::to_string(i) +
-                                     " is outside an output of size " + std::to_string(outputs_));
-            if (taken[static_cast<std::size_t>(i)])
-                throw DimensionError("select_outputs: index " + std::to_string(i) + " is selected twice");
-            taken[static_cast<std::size_t>(i)] = true;
-        }
-        contiguous_ = std::adjacent_find(indices_.begin(), indices_.end(),
-                                         [](Index a, Index b) { return b != a + 1; }) == indices_.end();
-    }
-    Index input_dim() const override { return model_->input_dim(); }
-    Index output_dim() const override { return static_cast<Index>(indices_.size()); }
-
-    void predict_batch(ConstMatrixRef X, MatrixRef Y) const override {
-        Matrix all(outputs_, X.cols());
-        model_->predict_batch(X, all);
-        for (std::size_t r = 0; r < indices_.size(); ++r) Y.row(static_cast<Index>(r)) = all.row(indices_[r]);
-    }
-    void vjp(ConstVectorRef x, ConstVectorRef v, VectorRef out) const override {
-        with_padded(v, [&](ConstVectorRef padded) { model_->vjp(x, padded, out); });
-    }
-    void predict_and_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef y, VectorRef out) const override {
-        Vector all(outputs_);
-        with_padded(v, [&](ConstVectorRef padded) { model_->predict_and_vjp(x, padded, all, out); });
-        for (std::size_t r = 0; r < indices_.size(); ++r) y[static_cast<Index>(r)] = all[indices_[r]];
-    }
-
-private:
-    // Cotangents of models with up to this many outputs are padded on the
-    // stack: the VJP is the hot path of Eq. 7 and must not allocate
-    // (model.hpp); the paper's largest action model has 47 outputs.
-    static constexpr Index kStackOutputs = 64;
-
-    /// Calls use(padded), padded = the cotangent of every output of model_:
-    /// v at the selected outputs, 0 at the others.
-    template <class Use>
-    void with_padded(ConstVectorRef v, Use&& use) const {
-        if (outputs_ <= kStackOutputs) {
-            std::array<double, kStackOutputs> stack;
-            Eigen::Map<Vector> padded(stack.data(), outputs_);
-            pad(v, padded);
-            use(padded);
-        } else {
-            Vector padded(outputs_);
-            pad(v, padded);
-            use(padded);
-        }
-    }
-
-    void pad(ConstVectorRef v, VectorRef padded) const {
-        if (contiguous_) {
-            const Index first = indices_.empty() ? 0 : indices_.front(), k = v.size();
-            padded.head(first).setZero();
-            padded.segment(first, k) = v;
-            padded.tail(outputs_ - first - k).setZero();
-        } else {
-            padded.setZero();
-            for (std::size_t r = 0; r < indices_.size(); ++r) padded[indices_[r]] = v[static_cast<Index>(r)];
-        }
-    }
-
-    ModelPtr model_;
-    std::vector<Index> indices_;
-    Index outputs_ = 0;  ///< model_->output_dim(), not asked again on every VJP
-    bool contiguous_ = false;
-};
-
 }  // namespace
 
 ModelPtr sequence(std::vector<ModelPtr> stages) {
@@ -237,7 +161,35 @@ ModelPtr select_inputs(Index input_dim, std::vector<Index> indices) {
     return std::make_shared<Selection>(input_dim, std::move(indices));
 }
 
-ModelPtr select_outputs(ModelPtr model, std::vector<Index> indices) {
+OutputSelection::OutputSelection(ModelPtr model, std::vector<Index> indices)
+    : model_(std::move(model)), indices_(std::move(indices)) {
+    if (!model_) throw DimensionError("select_outputs: the model is null");
+    outputs_ = model_->output_dim();
+    std::vector<bool> taken(static_cast<std::size_t>(outputs_), false);
+    for (Index i : indices_) {
+        if (i < 0 || i >= outputs_)
+            throw DimensionError("select_outputs: index " + std::to_string(i) + " is outside an output of size " +
+                                 std::to_string(outputs_));
+        if (taken[static_cast<std::size_t>(i)])
+            throw DimensionError("select_outputs: index " + std::to_string(i) + " is selected twice");
+        taken[static_cast<std::size_t>(i)] = true;
+    }
+}
+
+void OutputSelection::predict_batch(ConstMatrixRef X, MatrixRef Y) const {
+    Matrix all(outputs_, X.cols());
+    model_->predict_batch(X, all);
+    for (std::size_t r = 0; r < indices_.size(); ++r) Y.row(static_cast<Index>(r)) = all.row(indices_[r]);
+}
+
+void OutputSelection::predict_and_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef y, VectorRef out) const {
+    Vector all(outputs_), padded(outputs_);
+    pad(v, padded.data());
+    model_->predict_and_vjp(x, padded, all, out);
+    for (std::size_t r = 0; r < indices_.size(); ++r) y[static_cast<Index>(r)] = all[indices_[r]];
+}
+
+std::shared_ptr<const OutputSelection> select_outputs(ModelPtr model, std::vector<Index> indices) {
     return std::make_shared<OutputSelection>(std::move(model), std::move(indices));
 }
 

@@ -3,7 +3,6 @@
 #include <numeric>
 #include <string>
 
-#include "ebnn/chain.hpp"
 #include "ebnn/error.hpp"
 
 namespace ebnn::rl {

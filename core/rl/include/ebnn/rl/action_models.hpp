@@ -16,6 +16,7 @@
 #include <memory>
 #include <vector>
 
+#include "ebnn/chain.hpp"
 #include "ebnn/explanation.hpp"
 #include "ebnn/model.hpp"
 
@@ -38,9 +39,9 @@ public:
     /// [s_next; r / payoff_scale] (transition_target).
     const DomainTheory& theory(int action) const { return theories_[index(action)]; }
     /// f_a^sens: obs_dim -> obs_dim, the predicted next sensation (a chain stage).
-    const DifferentiableModel& sensation(int action) const { return *sensation_[index(action)]; }
+    const OutputSelection& sensation(int action) const { return *sensation_[index(action)]; }
     /// f_a^pay-off: obs_dim -> 1, the predicted pay-off in model units (a chain stage).
-    const DifferentiableModel& payoff(int action) const { return *payoff_[index(action)]; }
+    const OutputSelection& payoff(int action) const { return *payoff_[index(action)]; }
 
     /// Model-unit target of a transition: [s_next; r / payoff_scale].
     void transition_target(ConstVectorRef s_next, double reward, VectorRef out) const;
@@ -62,7 +63,8 @@ private:
     static std::size_t index(int action) { return static_cast<std::size_t>(action); }
     std::vector<std::shared_ptr<const DifferentiableModel>> models_;
     std::vector<ModelDomainTheory> theories_;
-    std::vector<std::shared_ptr<const DifferentiableModel>> sensation_, payoff_;
+    // The concrete stage type, so that td_slopes' VJPs through it are inline.
+    std::vector<std::shared_ptr<const OutputSelection>> sensation_, payoff_;
     Index obs_dim_;
     double payoff_scale_;
 };
