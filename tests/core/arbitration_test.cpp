@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-#include <nlohmann/json.hpp>
 
 #include "ebnn/arbitration.hpp"
 #include "ebnn/error.hpp"
@@ -24,19 +23,6 @@ TEST_CASE("static alpha ignores the error; induction is always zero") {
     const ebnn::PureInduction induction;
     CHECK(induction.alpha(0.0) == 0.0);
     CHECK_THROWS_AS(ebnn::StaticAlpha(-0.1), ebnn::ConfigError);
-}
-
-TEST_CASE("arbitration policies are built from config blocks") {
-    auto lob = ebnn::make_arbitration({{"policy", "lob*"}, {"delta_max", 0.2}});
-    CHECK(lob->alpha(0.1) == Approx(0.5));
-    CHECK(lob->describe() == "LOB*(delta_max=0.2)");
-    CHECK(ebnn::make_arbitration({{"policy", "static"}, {"alpha", 1.0}})->alpha(9.0) == Approx(1.0));
-    CHECK(ebnn::make_arbitration({{"policy", "induction"}})->alpha(0.0) == 0.0);
-
-    CHECK_THROWS_WITH(ebnn::make_arbitration({{"policy", "lob*"}}, "exp.json: /arbitration"),
-                      Contains("exp.json: /arbitration") && Contains("/delta_max"));
-    CHECK_THROWS_WITH(ebnn::make_arbitration({{"policy", "magic"}}), Contains("magic"));
-    CHECK_THROWS_AS(ebnn::make_arbitration({{"policy", "static"}, {"alpha", -2.0}}), ebnn::ConfigError);
 }
 
 TEST_CASE("arbitration policies are built from typed settings, range errors naming the context") {

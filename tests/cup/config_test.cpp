@@ -28,7 +28,7 @@ TEST_CASE("defaults come from the schema") {
     CHECK(c.target_net.approximator == "mlp");
     CHECK(c.target_net.params == nlohmann::json::object());
     REQUIRE(c.scenarios.size() == 3);
-    CHECK(c.scenarios[0].arbitration.at("policy") == "lob*");
+    CHECK(c.scenarios[0].arbitration.policy == ebnn::ArbitrationSettings::Policy::lob_star);
     CHECK(c.resolved.at("experiment").at("repeats") == c.repeats);
 }
 
@@ -73,4 +73,21 @@ TEST_CASE("counts have maxima the code can hold, so none wraps around") {
         j[pointer] = 1;
         CHECK_NOTHROW(test::parse(j));
     }
+}
+
+TEST_CASE("a scenario's arbitration block becomes typed settings, errors naming the block and key") {
+    using ebnn::cup::read_arbitration;
+    using Policy = ebnn::ArbitrationSettings::Policy;
+    const auto lob = read_arbitration({{"policy", "lob*"}, {"delta_max", 0.2}}, "cup.json: /arbitration");
+    CHECK(lob.policy == Policy::lob_star);
+    CHECK(ebnn::make_arbitration(lob)->alpha(0.1) == Approx(0.5));
+    CHECK(ebnn::make_arbitration(lob)->describe() == "LOB*(delta_max=0.2)");
+    const auto fixed = read_arbitration({{"policy", "static"}, {"alpha", 1.0}}, "x");
+    CHECK(ebnn::make_arbitration(fixed)->alpha(9.0) == Approx(1.0));
+    CHECK(ebnn::make_arbitration(read_arbitration({{"policy", "induction"}}, "x"))->alpha(0.0) == 0.0);
+
+    CHECK_THROWS_WITH(read_arbitration({{"policy", "lob*"}}, "cup.json: /arbitration"),
+                      Contains("cup.json: /arbitration") && Contains("/delta_max"));
+    CHECK_THROWS_WITH(read_arbitration({{"policy", "magic"}}, "x"), Contains("magic"));
+    CHECK_THROWS_AS(read_arbitration({{"policy", "static"}, {"alpha", -2.0}}, "x"), ebnn::ConfigError);
 }

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "ebnn/error.hpp"
 
@@ -44,27 +43,6 @@ std::unique_ptr<ArbitrationPolicy> make_arbitration(const ArbitrationSettings& s
         throw ConfigError(context + ": " + e.what());
     }
     throw ConfigError(context + ": unknown arbitration policy");
-}
-
-std::unique_ptr<ArbitrationPolicy> make_arbitration(const nlohmann::json& config,
-                                                    const std::string& context) {
-    auto number = [&](const char* key) {
-        if (!config.contains(key) || !config[key].is_number())
-            throw ConfigError(fmt::format("{}: at /{}: expected a number", context, key));
-        return config[key].get<double>();
-    };
-    if (!config.is_object() || !config.contains("policy") || !config["policy"].is_string())
-        throw ConfigError(context + ": at /policy: expected one of \"lob*\", \"static\", \"induction\"");
-    const auto policy = config["policy"].get<std::string>();
-    ArbitrationSettings s;
-    if (policy == "lob*") s = {ArbitrationSettings::Policy::lob_star, number("delta_max"), 0.0};
-    else if (policy == "static") s = {ArbitrationSettings::Policy::static_alpha, 0.0, number("alpha")};
-    else if (policy == "induction") s = {ArbitrationSettings::Policy::induction, 0.0, 0.0};
-    else
-        throw ConfigError(fmt::format("{}: at /policy: expected one of \"lob*\", \"static\", "
-                                      "\"induction\", got \"{}\"",
-                                      context, policy));
-    return make_arbitration(s, context);
 }
 
 }  // namespace ebnn

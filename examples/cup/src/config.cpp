@@ -61,13 +61,34 @@ CupConfig parse_config(const nlohmann::json& config, const fs::path& base_dir, c
     for (std::size_t i = 0; i < ex.at("scenarios").size(); ++i) {
         const auto& s = ex.at("scenarios")[i];
         const std::string where = context + ": at /experiment/scenarios/" + std::to_string(i);
-        Scenario scenario{s.at("name").get<std::string>(), s.at("theory").get<std::string>(), s.at("arbitration")};
+        Scenario scenario{s.at("name").get<std::string>(), s.at("theory").get<std::string>(),
+                          read_arbitration(s.at("arbitration"), where + "/arbitration"), s.at("arbitration")};
         if (!names.insert(scenario.name).second)
             throw ConfigError(where + "/name: scenario name \"" + scenario.name + "\" is used twice");
-        (void)make_arbitration(scenario.arbitration, where + "/arbitration");  // refuse bad blocks now
         c.scenarios.push_back(std::move(scenario));
     }
     return c;
+}
+
+ArbitrationSettings read_arbitration(const nlohmann::json& block, const std::string& where) {
+    using Policy = ArbitrationSettings::Policy;
+    auto number = [&](const char* key) {
+        if (!block.contains(key) || !block[key].is_number())
+            throw ConfigError(where + ": at /" + key + ": expected a number");
+        return block[key].get<double>();
+    };
+    if (!block.is_object() || !block.contains("policy") || !block["policy"].is_string())
+        throw ConfigError(where + ": at /policy: expected one of \"lob*\", \"static\", \"induction\"");
+    const auto policy = block["policy"].get<std::string>();
+    ArbitrationSettings s;
+    if (policy == "lob*") s = {Policy::lob_star, number("delta_max"), 0.0};
+    else if (policy == "static") s = {Policy::static_alpha, 0.0, number("alpha")};
+    else if (policy == "induction") s = {Policy::induction, 0.0, 0.0};
+    else
+        throw ConfigError(where + ": at /policy: expected one of \"lob*\", \"static\", \"induction\", got \"" +
+                          policy + "\"");
+    (void)make_arbitration(s, where);  // its range checks, now rather than mid-run
+    return s;
 }
 
 CupConfig load_config(const fs::path& file) {

@@ -60,7 +60,7 @@ std::string results_table(const ExperimentResults& results, const CupConfig& con
                      "vs 0.8/0.2, alpha = mean slope weight\n",
                      config.test_examples, 100.0 * config.positive_fraction, config.repeats);
     for (const auto& s : config.scenarios)
-        t << fmt::format("  {:<14} EBNN, {} domain theory, {}\n", s.name, s.theory, s.arbitration.dump());
+        t << fmt::format("  {:<14} EBNN, {} domain theory, {}\n", s.name, s.theory, s.arbitration_block.dump());
     for (const auto& q : results.theories)
         t << fmt::format("  {} domain theory ({} examples per net): chain alone acc {:.3f}, rms {:.3f}\n", q.theory,
                          q.examples, q.accuracy.mean, q.rms.mean);

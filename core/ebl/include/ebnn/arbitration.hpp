@@ -4,7 +4,6 @@
 #include <memory>
 #include <string>
 
-#include <nlohmann/json_fwd.hpp>
 
 namespace ebnn {
 
@@ -57,14 +56,6 @@ struct ArbitrationSettings {
 /// The policy `settings` name. Throws ConfigError for a parameter out of
 /// range (LobStar, StaticAlpha), naming `context`.
 std::unique_ptr<ArbitrationPolicy> make_arbitration(const ArbitrationSettings& settings,
-                                                    const std::string& context = "arbitration");
-
-/// From a config block: {"policy": "lob*", "delta_max": 0.5},
-/// {"policy": "static", "alpha": 1.0} or {"policy": "induction"}.
-/// Throws ConfigError naming `context`. For configs read outside an
-/// experiment plan (the cup example); `ebnn run` configs are read into
-/// ArbitrationSettings by the experiment library.
-std::unique_ptr<ArbitrationPolicy> make_arbitration(const nlohmann::json& config,
                                                     const std::string& context = "arbitration");
 
 }  // namespace ebnn

@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ebnn/arbitration.hpp"
+
 namespace ebnn::cup {
 
 struct NetSpec {
@@ -28,7 +30,8 @@ struct DomainTheorySpec {
 struct Scenario {
     std::string name;
     std::string theory;          ///< "strong" or "weak"
-    nlohmann::json arbitration;  ///< ebnn::make_arbitration block
+    ArbitrationSettings arbitration;  ///< from the scenario's "arbitration" block
+    nlohmann::json arbitration_block;  ///< that block as written, for the report
 };
 
 struct CupConfig {
@@ -60,6 +63,12 @@ struct CupConfig {
 /// current directory. Throws ConfigError naming `context` and the JSON path.
 CupConfig parse_config(const nlohmann::json& config, const std::filesystem::path& base_dir,
                        const std::string& context);
+
+/// A scenario's "arbitration" block, {"policy": "lob*", "delta_max": d},
+/// {"policy": "static", "alpha": a} or {"policy": "induction"}, as typed
+/// settings with their range checks (make_arbitration). Throws ConfigError
+/// naming `where` and the key.
+ArbitrationSettings read_arbitration(const nlohmann::json& block, const std::string& where);
 
 /// parse_config of a file (paths relative to the file's folder).
 CupConfig load_config(const std::filesystem::path& file);
