@@ -21,12 +21,12 @@ const std::vector<NamedCheck<F>>& environment_checks() {
         {"construction", [](F& f) { return check_env_construction(f.factory()); }},
         {"reset determinism",
          [](F& f) {
-             f.shape();
+             f.require_environment();
              return check_reset_determinism(f.factory(), f.plan());
          }},
         {"reset seed sensitivity",
          [](F& f) {
-             f.shape();
+             f.require_environment();
              return check_reset_seed_sensitivity(f.factory(), f.plan());
          }},
         {"observations", [](F& f) { return check_observations(f.factory(), f.shape(), f.plan()); }},
@@ -35,13 +35,13 @@ const std::vector<NamedCheck<F>>& environment_checks() {
         {"terminated/truncated semantics", [](F& f) { return check_end_flags(f.factory(), f.shape(), f.plan()); }},
         {"step cap",
          [](F& f) {
-             f.shape();
+             f.require_environment();
              return check_step_cap(f.factory(), f.plan());
          }},
         {"step after the end", [](F& f) { return check_step_after_end(f.factory(), f.shape(), f.plan()); }},
         {"thread independence",
          [](F& f) {
-             f.shape();
+             f.require_environment();
              return check_thread_independence(f.factory(), f.plan(), f.options());
          }},
     });

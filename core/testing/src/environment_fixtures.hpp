@@ -97,6 +97,9 @@ public:
     const EpisodePlan& plan() const { return plan_; }
     /// CheckFailed "skipped: ..." unless the plugin builds a working environment.
     const EnvironmentShape& shape();
+    /// The same precondition for a check that builds its own environments
+    /// and needs no shape: skipped unless the plugin builds a working one.
+    void require_environment() { shape(); }
 
 private:
     PluginUnderTest plugin_;
