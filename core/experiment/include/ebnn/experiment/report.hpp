@@ -1,5 +1,5 @@
 #pragma once
-// The files of a run folder and the summary:
+// The files of a run folder (the summary itself: summary.hpp):
 //   config.resolved.json  versions.json  seeds.json    (the run record, written first)
 //   runs/<variant>-seed<seed>.csv  episodes.csv  conditions.csv  summary.json
 // conditions.csv only when some variant has evaluation.conditions. These
@@ -33,10 +33,6 @@ nlohmann::json seed_streams(std::uint64_t root);
 void write_run_record(const std::filesystem::path& out_dir, const ExperimentPlan& plan,
                       const std::vector<std::uint64_t>& seeds, int threads, PluginRegistry& registry);
 
-/// The summary of the runs of `plan` (summary.json).
-nlohmann::json make_summary(const ExperimentPlan& plan, const std::vector<RunResult>& runs, double total_seconds,
-                            int threads);
-
 /// runs/<variant>-seed<seed>.csv of one run.
 void write_run_csv(const std::filesystem::path& out_dir, const VariantPlan& variant, const RunResult& run);
 
@@ -50,8 +46,5 @@ std::string episodes_csv(const RunResult& run, bool with_seconds = true);
 /// conditions.csv: variant,seed,condition,test_success,test_mean_steps, one
 /// row per (run, condition), runs in the given order.
 std::string conditions_csv(const std::vector<RunResult>& runs);
-
-/// The summary as a fixed-width table for the terminal.
-std::string format_summary(const nlohmann::json& summary);
 
 }  // namespace ebnn::experiment

@@ -4,7 +4,7 @@
 // stream; results do not depend on the thread count. Each run is built
 // (objects from the plan), trained (explore, replay, evaluate per episode)
 // and reported (the final policy in each test world). The run folder it
-// writes is described in report.hpp.
+// writes is described in report.hpp, its summary in summary.hpp.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -12,6 +12,7 @@
 
 #include "ebnn/experiment/plan.hpp"
 #include "ebnn/experiment/report.hpp"
+#include "ebnn/experiment/summary.hpp"
 #include "ebnn/experiment/results.hpp"
 
 namespace ebnn {
