@@ -3,7 +3,7 @@
 # Run as root on Debian 12 (or with sudo available).
 
 # What every build needs (.ci/setup).
-base_packages=(g++ cmake ninja-build pkg-config libeigen3-dev libboost-dev libboost-filesystem-dev
+base_packages=(g++ cmake ninja-build pkg-config libeigen3-dev libnanoflann-dev libboost-dev libboost-filesystem-dev
                nlohmann-json3-dev catch2 libcli11-dev libvalijson-dev libfmt-dev libbenchmark-dev
                gnuplot-nox)
 # The sanitizer and fuzz jobs: clang, its runtimes (ASan, UBSan, TSan,
