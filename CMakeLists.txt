@@ -28,6 +28,7 @@ set(EBNN_INSTALL_SCHEMA_DIR "${CMAKE_INSTALL_DATADIR}/ebnn/schemas")
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(Sanitizers)  # EBNN_SANITIZE, EBNN_BUILD_FUZZERS
 include(EbnnPlugin)
+include(EbnnMpi)  # EBNN_WITH_MPI
 include(Subdirectories)
 
 add_subdirectory(core)

@@ -2,10 +2,10 @@
 # Sourced by the CI scripts: package installation and the sanitizer builds.
 # Run as root on Debian 12 (or with sudo available).
 
-# What every build needs (.ci/setup).
+# What every build needs (.ci/setup); Open MPI for distributed runs (docs/cluster.md).
 base_packages=(g++ cmake ninja-build pkg-config libeigen3-dev libnanoflann-dev libboost-dev libboost-filesystem-dev
                nlohmann-json3-dev catch2 libcli11-dev libvalijson-dev libfmt-dev libbenchmark-dev
-               gnuplot-nox)
+               gnuplot-nox openmpi-bin libopenmpi-dev)
 # The sanitizer and fuzz jobs: clang, its runtimes (ASan, UBSan, TSan,
 # libFuzzer: only recommended by clang-14, so named here) and llvm-symbolizer
 # (llvm-14) for stacks with file and line.

@@ -1,0 +1,23 @@
+# MPI ranks as the workers of a run (ebnn/experiment/mpi_scheduler.hpp,
+# docs/cluster.md), under `mpiexec -n 2`: the scheduler, the domain-theory
+# cache shared between ranks, and `ebnn run` giving the files of a
+# one-process run. Only in a build with EBNN_WITH_MPI.
+if(NOT EBNN_WITH_MPI)
+  return()
+endif()
+
+add_executable(test_mpi scheduler_test.cpp domain_theory_sharing_test.cpp)
+target_link_libraries(test_mpi PRIVATE ebnn_test_main ebnn::experiment Catch2::Catch2 MPI::MPI_CXX)
+target_compile_definitions(test_mpi PRIVATE
+  EBNN_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins" EBNN_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(test_mpi ebnn_test_plugins)
+
+# One CTest test per Catch2 test case, each on 2 ranks.
+foreach(name
+    "every unit runs once, and every rank, rank 0 included, runs units at the same time"
+    "the units handed out are rank 0's list; several threads per rank share them"
+    "a unit that fails ends the run on every rank: its rank reports the error, the others its exit code"
+    "ranks that ask for one domain theory at once train it once and share it")
+  add_test(NAME "test_mpi: ${name}" COMMAND ${EBNN_MPIEXEC} 2 $<TARGET_FILE:test_mpi> "${name}")
+  set_tests_properties("test_mpi: ${name}" PROPERTIES ENVIRONMENT "${EBNN_MPIEXEC_ENVIRONMENT}" TIMEOUT 300)
+endforeach()
