@@ -1,16 +1,14 @@
 #include "ebnn/experiment/runner.hpp"
 
-#include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <exception>
 #include <memory>
 #include <mutex>
-#include <thread>
+#include <optional>
 
 #include "ebnn/arbitration.hpp"
 #include "ebnn/error.hpp"
 #include "ebnn/experiment/domain_theory_store.hpp"
+#include "ebnn/experiment/thread_scheduler.hpp"
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
 #include "ebnn/rl/learner.hpp"
@@ -161,34 +159,6 @@ struct Job {
     std::uint64_t seed;
 };
 
-/// Every job on `threads` threads; the first error stops the others and is rethrown.
-std::vector<RunResult> run_jobs(const std::vector<Job>& jobs, int threads,
-                                const std::function<RunResult(const Job&)>& run) {
-    std::vector<RunResult> results(jobs.size());
-    std::atomic<std::size_t> next{0};
-    std::atomic<bool> failed{false};
-    std::exception_ptr error;
-    std::mutex mutex;
-    auto worker = [&] {
-        for (std::size_t i; !failed && (i = next++) < jobs.size();) {
-            try {
-                results[i] = run(jobs[i]);
-            } catch (...) {
-                std::lock_guard lock(mutex);
-                if (!error) error = std::current_exception();
-                failed = true;
-            }
-        }
-    };
-    std::vector<std::thread> pool;
-    const int workers = std::max(1, std::min<int>(threads, static_cast<int>(jobs.size())));
-    for (int t = 1; t < workers; ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
-    if (error) std::rethrow_exception(error);
-    return results;
-}
-
 }  // namespace
 
 RunResult run_single(const ExperimentPlan& plan, const VariantPlan& variant, std::uint64_t seed,
@@ -210,18 +180,26 @@ ExperimentResult run_experiment(const ExperimentPlan& plan, PluginRegistry& regi
     const auto t0 = Clock::now();
     const auto seeds = options.seeds.empty() ? plan.seeds : options.seeds;
     const int threads = options.threads > 0 ? options.threads : plan.threads;
+    ThreadScheduler own_threads(threads);
+    UnitScheduler& scheduler = options.scheduler ? *options.scheduler : own_threads;
     const bool write = !options.out_dir.empty();
     const fs::path cache_dir = cache_root(plan, options);
     DomainTheoryCache cache(cache_dir, registry);
-    make_folders(plan, options, cache_dir);
-    if (write) write_run_record(options.out_dir, plan, seeds, threads, registry);
+    if (scheduler.leader()) {
+        make_folders(plan, options, cache_dir);
+        if (write) write_run_record(options.out_dir, plan, seeds, threads, registry);
+    }
+    scheduler.barrier();
 
     std::vector<Job> jobs;
     for (const auto& v : plan.variants)
         for (auto s : seeds) jobs.push_back({&v, s});
+    std::vector<std::size_t> units(jobs.size());
+    for (std::size_t i = 0; i < units.size(); ++i) units[i] = i;
     std::mutex progress_mutex;
-    ExperimentResult out;
-    out.runs = run_jobs(jobs, threads, [&](const Job& job) {
+    std::vector<std::optional<RunResult>> ran(jobs.size());
+    scheduler.run(units, [&](std::size_t i) {
+        const Job& job = jobs[i];
         auto result = run_single(plan, *job.variant, job.seed, registry, cache,
                                  [&](const RunResult& r, const EpisodeRecord& rec) {
                                      if (!options.progress) return;
@@ -229,10 +207,13 @@ ExperimentResult run_experiment(const ExperimentPlan& plan, PluginRegistry& regi
                                      options.progress(r, rec, job.variant->episodes);
                                  });
         if (write) write_run_csv(options.out_dir, *job.variant, result);
-        return result;
+        ran[i] = std::move(result);
     });
+    scheduler.barrier();
+    ExperimentResult out;
+    for (auto& r : ran) out.runs.push_back(std::move(*r));
     out.summary = make_summary(plan, out.runs, seconds_since(t0), threads);
-    if (write) write_results(options.out_dir, out);
+    if (write && scheduler.leader()) write_results(options.out_dir, out);
     return out;
 }
 

@@ -22,11 +22,14 @@ class PluginRegistry;
 namespace ebnn::experiment {
 
 class DomainTheoryCache;
+class UnitScheduler;
 
 struct RunOptions {
     std::filesystem::path out_dir;     ///< the run folder; empty: write nothing
     int threads = 0;                   ///< 0: the plan's
     std::vector<std::uint64_t> seeds;  ///< empty: the plan's
+    /// Where the units run; null: a ThreadScheduler with `threads` threads.
+    UnitScheduler* scheduler = nullptr;
     /// Called (serialised) after every episode; may be empty.
     std::function<void(const RunResult& run, const EpisodeRecord& last, int episodes)> progress;
 };
