@@ -1,6 +1,8 @@
 #pragma once
-// The summary of an experiment (summary.json) and its terminal tables:
-// per variant, the measures of each run and their means over runs.
+// The summary of an experiment (summary.json, summary.csv) and its terminal
+// tables: per variant, the measures of each run, their means over runs with
+// intervals, and paired comparisons with a baseline variant
+// (docs/statistics.md).
 #include <string>
 #include <vector>
 
@@ -8,6 +10,7 @@
 
 #include "ebnn/experiment/plan.hpp"
 #include "ebnn/experiment/results.hpp"
+#include "ebnn/experiment/summary_settings.hpp"
 
 namespace ebnn::experiment {
 
@@ -15,7 +18,15 @@ namespace ebnn::experiment {
 nlohmann::json make_summary(const ExperimentPlan& plan, const std::vector<RunResult>& runs, double total_seconds,
                             int threads);
 
-/// The summary as a fixed-width table for the terminal.
+/// The summary as fixed-width tables for the terminal: the means, the
+/// statistics over runs, the paired comparisons with the baseline, the test
+/// conditions and the warnings.
 std::string format_summary(const nlohmann::json& summary);
+
+/// summary.csv: per variant and compared measure (final_test_success,
+/// mean_test_success) the mean, its interval, the median, the runs that
+/// never take off and the paired comparison with the baseline (empty for
+/// the baseline itself).
+std::string summary_csv(const nlohmann::json& summary);
 
 }  // namespace ebnn::experiment
