@@ -12,12 +12,15 @@ target_compile_definitions(test_mpi PRIVATE
   EBNN_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins" EBNN_BINARY_DIR="${CMAKE_BINARY_DIR}")
 add_dependencies(test_mpi ebnn_test_plugins)
 
-# One CTest test per Catch2 test case, each on 2 ranks.
+# One CTest test per Catch2 test case, each on 2 ranks. Open MPI keeps some
+# allocations to the end of the process: lsan.supp (ASan builds).
 foreach(name
     "every unit runs once, and every rank, rank 0 included, runs units at the same time"
-    "the units handed out are rank 0's list; several threads per rank share them"
+    "the units handed out are rank 0's list; several workers per rank share them"
     "a unit that fails ends the run on every rank: its rank reports the error, the others its exit code"
-    "ranks that ask for one domain theory at once train it once and share it")
+    "ranks that ask for one domain theory at once train it once and share it"
+    "a published domain theory is read while a writer holds its folder's lock")
   add_test(NAME "test_mpi: ${name}" COMMAND ${EBNN_MPIEXEC} 2 $<TARGET_FILE:test_mpi> "${name}")
-  set_tests_properties("test_mpi: ${name}" PROPERTIES ENVIRONMENT "${EBNN_MPIEXEC_ENVIRONMENT}" TIMEOUT 300)
+  set_tests_properties("test_mpi: ${name}" PROPERTIES TIMEOUT 300
+    ENVIRONMENT "${EBNN_MPIEXEC_ENVIRONMENT};LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endforeach()

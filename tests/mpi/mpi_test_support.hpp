@@ -6,9 +6,12 @@
 #include <mpi.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "ebnn/experiment/mpi_scheduler.hpp"
@@ -40,6 +43,15 @@ inline std::vector<int> sum_over_ranks(std::vector<int> values) {
 }
 
 inline int sum_over_ranks(int value) { return sum_over_ranks(std::vector<int>{value}).front(); }
+
+/// Until `file` exists, for at most a minute (a test that fails, not hangs).
+inline bool wait_for_file(const std::filesystem::path& file) {
+    for (int i = 0; i < 6000 && !std::filesystem::exists(file); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return std::filesystem::exists(file);
+}
+
+inline void touch(const std::filesystem::path& file) { std::ofstream(file) << "\n"; }
 
 /// A folder all ranks share, new for each call (rank 0 makes it), removed
 /// by rank 0 at the end.

@@ -4,7 +4,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <fstream>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -14,19 +13,6 @@
 #include "mpi_test_support.hpp"
 
 using namespace ebnn;
-
-namespace {
-
-/// Until `file` exists, for at most a minute (a test that fails, not hangs).
-bool wait_for_file(const std::filesystem::path& file) {
-    for (int i = 0; i < 6000 && !std::filesystem::exists(file); ++i)
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    return std::filesystem::exists(file);
-}
-
-void touch(const std::filesystem::path& file) { std::ofstream(file) << "\n"; }
-
-}  // namespace
 
 TEST_CASE("every unit runs once, and every rank, rank 0 included, runs units at the same time") {
     auto scheduler = test::mpi_scheduler();
@@ -44,9 +30,9 @@ TEST_CASE("every unit runs once, and every rank, rank 0 included, runs units at 
         ++ran[unit];
         // Each rank's first unit waits until the other rank has started one:
         // both run units at once, so 2 ranks on 2 cores can take half the time.
-        touch(scratch / ("started-by-" + std::to_string(rank)));
+        test::touch(scratch / ("started-by-" + std::to_string(rank)));
         if (std::exchange(first, false) && test::world_size() > 1)
-            saw_the_other_rank = wait_for_file(scratch / ("started-by-" + std::to_string(1 - rank)));
+            saw_the_other_rank = test::wait_for_file(scratch / ("started-by-" + std::to_string(1 - rank)));
         std::this_thread::sleep_for(std::chrono::milliseconds(unit % 7));  // units of different lengths
     });
     CHECK(saw_the_other_rank == (test::world_size() > 1));
@@ -58,7 +44,7 @@ TEST_CASE("every unit runs once, and every rank, rank 0 included, runs units at 
     scheduler->barrier();
 }
 
-TEST_CASE("the units handed out are rank 0's list; several threads per rank share them") {
+TEST_CASE("the units handed out are rank 0's list; several workers per rank share them") {
     auto scheduler = test::mpi_scheduler(3);
     const std::vector<std::size_t> units = test::world_rank() == 0 ? std::vector<std::size_t>{0, 1, 2, 3, 4, 5, 6}
                                                                    : std::vector<std::size_t>{};

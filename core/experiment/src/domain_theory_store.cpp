@@ -50,9 +50,15 @@ public:
         if (fd_ < 0) fail(file.string() + ": " + std::strerror(errno));
         while (::flock(fd_, LOCK_EX) != 0) {
             if (errno == EINTR) continue;
-            const std::string reason = std::strerror(errno);
+            const int error = errno;
             ::close(fd_);
-            fail(file.string() + ": cannot lock: " + reason);
+            // Some network file systems (Lustre without -o flock, NFS
+            // without a lock service) have no locks: say where the cache must go.
+            const bool unsupported = error == ENOLCK || error == ENOSYS || error == EOPNOTSUPP;
+            fail(file.string() + ": cannot lock: " + std::strerror(error) +
+                 (unsupported ? " (the domain-theory cache needs a file system with file locks, "
+                                "see docs/cluster.md)"
+                              : ""));
         }
     }
     ~FolderLock() { ::close(fd_); }
@@ -412,18 +418,28 @@ StoredActionModels DomainTheoryCache::get(const DomainTheorySettings& settings) 
         return copy;
     }
     const fs::path dir = root_ / key;
-    const FolderLock folder_lock(dir);  // another process may be training this very key
-    StoredActionModels dt;
-    if (fs::exists(dir / "manifest.json")) {
-        const DomainTheoryExpectation expected{settings.env_plugin, settings.env_params, 0, 0};
-        dt = load_checked(dir, registry_, expected, "domain-theory cache", settings.plugin);
-        if (dt.manifest.value("key", std::string()) != key)
-            throw ConfigError("domain-theory cache: " + dir.string() + " holds another domain theory (key " +
-                              dt.manifest.value("key", std::string("?")) + ")");
-    } else {
-        dt = train_into(settings, versions, registry_, dir);
+    // A published entry (its manifest, written last, is there) is never
+    // rewritten by the cache: it is read without the lock, by any number of
+    // processes at once. Otherwise one process trains it under the lock,
+    // and the others, waiting for the lock, then find it published.
+    std::optional<StoredActionModels> dt = load_published(dir, key, settings);
+    if (!dt) {
+        const FolderLock folder_lock(dir);
+        dt = load_published(dir, key, settings);
+        if (!dt) dt = train_into(settings, versions, registry_, dir);
     }
-    entry->value = std::make_shared<StoredActionModels>(dt);
+    entry->value = std::make_shared<StoredActionModels>(*dt);
+    return *dt;
+}
+
+std::optional<StoredActionModels> DomainTheoryCache::load_published(const fs::path& dir, const std::string& key,
+                                                                    const DomainTheorySettings& settings) {
+    if (!fs::exists(dir / "manifest.json")) return std::nullopt;
+    const DomainTheoryExpectation expected{settings.env_plugin, settings.env_params, 0, 0};
+    StoredActionModels dt = load_checked(dir, registry_, expected, "domain-theory cache", settings.plugin);
+    if (dt.manifest.value("key", std::string()) != key)
+        throw ConfigError("domain-theory cache: " + dir.string() + " holds another domain theory (key " +
+                          dt.manifest.value("key", std::string("?")) + ")");
     return dt;
 }
 

@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -100,13 +101,21 @@ StoredActionModels load_domain_theory(const std::filesystem::path& dir, PluginRe
 
 /// Train-once cache: get() returns the domain theory for `settings`, loading
 /// it from `root/<key>` if it was saved before, training it otherwise.
-/// Thread-safe; concurrent requests for one key train it once.
+/// Thread-safe; concurrent requests for one key train it once, also from
+/// processes that share `root` (the ranks of an MPI job, on several hosts
+/// if the file system has locks): one trains, the others wait for its
+/// lock, then load what it published. A published folder is read without
+/// the lock.
 class DomainTheoryCache {
 public:
     DomainTheoryCache(std::filesystem::path root, PluginRegistry& registry);
     StoredActionModels get(const DomainTheorySettings& settings);
 
 private:
+    /// The entry in `dir` if its manifest is there (it is complete).
+    std::optional<StoredActionModels> load_published(const std::filesystem::path& dir, const std::string& key,
+                                                     const DomainTheorySettings& settings);
+
     struct Entry {
         std::mutex mutex;
         std::shared_ptr<StoredActionModels> value;
