@@ -69,7 +69,7 @@ std::string terminal_for(const fs::path& out) {
 std::string title_of(const std::vector<RunFolderCurves>& runs, CurveMetric metric) {
     std::string names;
     for (const auto& r : runs) names += (names.empty() ? "" : " vs ") + r.experiment;
-    std::string title = fmt::format("{}: {} (mean over runs, 95% bootstrap band)", names, experiment::info(metric).description);
+    std::string title = fmt::format("{}: {} (mean over runs, 95% bootstrap band)", names, experiment::info(metric).axis);
     if (runs.size() == 1 && !runs[0].description.empty()) {
         std::string d = runs[0].description;
         if (d.size() > 110) d = d.substr(0, 107) + "...";

@@ -1,13 +1,76 @@
 #!/usr/bin/env bash
-# Plots the tables of summarize.sh with gnuplot (pngcairo):
-# fig13.png ... fig17.png and xavier.png, written next to the tables.
+# Plots the paper's figures with gnuplot (pngcairo), next to the tables of
+# summarize.sh: fig13.png ... fig17.png and xavier.png. With --runs (the run
+# folders reproduce.sh wrote), also the learning curves of each run folder
+# with 95% bootstrap bands, drawn by `ebnn plot` (<name>-curves.png; Xavier's
+# two experiments on one picture), and Fig. 13's title names the size of the
+# domain theory that run used. Given a run folder instead of a results
+# folder, it draws that run's curves with `ebnn plot`. Plotting nothing is
+# an error.
 #
-#   plot.sh RESULTS_DIR [TITLE_SUFFIX]
+#   plot.sh RESULTS_DIR|RUN_DIR [TITLE_SUFFIX] [--runs RUNS_DIR] [--ebnn EBNN]
+#
+#   --ebnn  the ebnn program (default: $EBNN_BUILD/bin/ebnn, <repo>/build/bin/ebnn, or ebnn in PATH)
 set -euo pipefail
-dir=${1:?usage: plot.sh RESULTS_DIR [TITLE_SUFFIX]}
-tag=${2:-}
+dir=${1:?usage: plot.sh RESULTS_DIR|RUN_DIR [TITLE_SUFFIX] [--runs RUNS_DIR] [--ebnn EBNN]}
+shift
+tag="" runs="" ebnn=""
+[[ $# -gt 0 && $1 != --* ]] && { tag=$1; shift; }
+while [[ $# -gt 0 ]]; do
+    case $1 in
+        --runs) runs=$(cd "$2" && pwd); shift ;;
+        --ebnn) ebnn=$2; shift ;;
+        *) echo "plot.sh: unknown argument '$1'" >&2; exit 2 ;;
+    esac
+    shift
+done
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+find_ebnn() {
+    [[ -n $ebnn ]] && { echo "$ebnn"; return; }
+    for candidate in ${EBNN_BUILD:+"$EBNN_BUILD/bin/ebnn"} "$here/../../build/bin/ebnn"; do
+        [[ -x $candidate ]] && { echo "$candidate"; return; }
+    done
+    command -v ebnn || { echo "plot.sh: ebnn not found (pass --ebnn or set EBNN_BUILD)" >&2; return 1; }
+}
 command -v gnuplot > /dev/null || { echo "plot.sh: gnuplot not found; tables are in $dir" >&2; exit 1; }
+if [[ -f $dir/episodes.csv ]]; then  # a run folder: its learning curves
+    exec "$(find_ebnn)" plot "$dir"
+fi
+[[ -d $dir ]] || { echo "plot.sh: $dir is neither a results folder nor a run folder" >&2; exit 1; }
+dir=$(cd "$dir" && pwd)
+curves=0
+if [[ -n $runs ]]; then
+    ebnn=$(find_ebnn)
+    for name in fig13 fig15 fig17 fig15-delta-max; do
+        if [[ -f $runs/$name/episodes.csv ]]; then
+            "$ebnn" plot "$runs/$name" --out "$dir/$name-curves.png" > /dev/null
+            curves=$((curves + 1))
+        fi
+    done
+    xavier=()
+    for name in xavier-static xavier-random; do
+        if [[ -f $runs/$name/episodes.csv ]]; then xavier+=("$runs/$name"); fi
+    done
+    if (( ${#xavier[@]} )); then
+        "$ebnn" plot "${xavier[@]}" --out "$dir/xavier-curves.png" > /dev/null
+        curves=$((curves + 1))
+    fi
+fi
+# Fig. 13's domain theory size, from the config the run recorded.
+examples=""
+if [[ -n $runs && -f $runs/fig13/config.resolved.json ]]; then
+    examples=$(grep -o '"examples_per_action": *[0-9]*' "$runs/fig13/config.resolved.json" | head -n 1 | grep -o '[0-9]*$' || true)
+fi
+fig13_theory=${examples:+, domain theory of $examples examples/action}
 cd "$dir"
+tables=0
+for table in fig13-runs.csv fig14.csv ./*-smoothed.csv fig16.csv xavier.csv; do
+    if [[ -f $table ]]; then tables=$((tables + 1)); fi
+done
+if (( tables == 0 && curves == 0 )); then
+    echo "plot.sh: nothing to plot in $dir (no summarize.sh tables; pass --runs RUNS_DIR, or a run folder)" >&2
+    exit 1
+fi
 ncols() { head -1 "$1" | awk -F, '{ print NF }'; }
 term="set terminal pngcairo size 900,600 noenhanced font 'Sans,11'
 set datafile separator ','
@@ -28,7 +91,7 @@ if [[ -f fig13-runs.csv ]]; then
     gnuplot <<EOF
         $term
         set output 'fig13.png'
-        set title 'Fig. 13: EBNN (LOB*) vs induction, domain theory of 8192 examples/action $tag'
+        set title 'Fig. 13: EBNN (LOB*) vs induction$fig13_theory $tag'
         set xlabel 'episode'; set ylabel 'test success (20 starts)'; set yrange [0:1]; set key bottom right
         # One key entry per group of runs, so the key stays off the curves.
         plot for [i=2:$((1 + (n - 1) / 2))] 'fig13-runs.csv' using 1:i with lines lw 1 lc 'black' \\

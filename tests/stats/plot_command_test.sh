@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `ebnn plot`: a PNG and an SVG of a hand-made run folder, two folders on one
 # picture, and clear errors for a folder that is not a run folder, a bad
-# --out extension and a missing gnuplot (exit code 2 each).
+# --out extension and a missing gnuplot (exit code 2 each); the paper's
+# plot.sh draws run folders' curves with it and refuses to plot nothing.
 #   plot_command_test.sh EBNN
 set -euo pipefail
 ebnn=${1:?usage: plot_command_test.sh EBNN}
@@ -28,6 +29,15 @@ if command -v gnuplot > /dev/null; then
     grep -q "<svg" "$work/both.svg" || fail "no SVG"
     grep -q "demo: induction" "$work/both.svg" || fail "label names the experiment"
     ! ls -a "$work" | grep -q partial || fail "partial file left behind"
+    plot_sh=$(dirname "${BASH_SOURCE[0]}")/../../examples/paper/plot.sh
+    mkdir -p "$work/paper-runs" "$work/results"
+    cp -r "$work/run" "$work/paper-runs/fig13"
+    bash "$plot_sh" "$work/results" --runs "$work/paper-runs" --ebnn "$ebnn" > /dev/null || fail "plot.sh --runs"
+    [[ -s $work/results/fig13-curves.png ]] || fail "plot.sh --runs drew no fig13-curves.png"
+    set +e
+    bash "$plot_sh" "$work/empty" --ebnn "$ebnn" 2> "$work/err"; rc=$?
+    set -e
+    (( rc == 1 )) && grep -q "nothing to plot" "$work/err" || fail "plot.sh of nothing: exit $rc $(cat "$work/err")"
 fi
 set +e
 "$ebnn" plot "$work/empty" 2> "$work/err"; rc=$?
