@@ -5,12 +5,18 @@
 #include <fmt/format.h>
 
 #include "command.hpp"
+#include "command_line.hpp"
 #include "ebnn/error.hpp"
 #include "exit_codes.hpp"
 #include "ebnn/plugin.hpp"
 #include "ebnn/version.hpp"
 
 namespace ebnn::app {
+
+std::vector<std::string>& command_line() {
+    static std::vector<std::string> words;
+    return words;
+}
 
 std::vector<RegisteredCommand>& registered_commands() {
     static std::vector<RegisteredCommand> commands;
@@ -35,6 +41,7 @@ std::string usage_hint(CLI::App& app) {
 
 int main(int argc, char** argv) {
     using namespace ebnn::app;
+    command_line().assign(argv, argv + argc);
     CLI::App app{"ebnn - explanation-based neural network learning"};
     app.require_subcommand(1);
     // Set before the subcommands are added, which inherit them: the footer,

@@ -10,7 +10,8 @@
 #               $EBNN_BUILD or <repo>/build)
 #   --runs      where run folders go (default: <repo>/runs/paper-{quick,full},
 #               git-ignored); trained domain theories are cached in
-#               <runs>/domain-theory-cache and reused by every later run
+#               <runs>/domain-theory-cache and reused by every later run; a run
+#               folder of an earlier invocation is replaced (ebnn run --overwrite)
 #   --results   tables and plots (default: examples/paper/results/{quick,full})
 #   --threads   runs in parallel (default 2)
 #   --seeds     comma list of run seeds replacing every config's (e.g. 1,2,...,10
@@ -48,8 +49,8 @@ mkdir -p "$runs" "$results"
 want() { [[ ,$only, == *,$1,* ]]; }
 log=$runs/reproduce.log
 run() {  # run NAME CONFIG: one `ebnn run`, its output kept in the run folder's log
-    echo "== $(date -u +%H:%M:%S) ebnn run $2 --out $runs/$1 --threads $threads ${seeds:+--seeds $seeds}" | tee -a "$log"
-    "$ebnn" run "$2" --out "$runs/$1" --threads "$threads" ${seeds:+--seeds "$seeds"} --quiet | tee -a "$log"
+    echo "== $(date -u +%H:%M:%S) ebnn run $2 --out $runs/$1 --overwrite --threads $threads ${seeds:+--seeds $seeds}" | tee -a "$log"
+    "$ebnn" run "$2" --out "$runs/$1" --overwrite --threads "$threads" ${seeds:+--seeds "$seeds"} --quiet | tee -a "$log"
 }
 t0=$(date +%s)
 want fig13 && run fig13 "$configs/fig13.json"

@@ -15,12 +15,15 @@ using nlohmann::json;
 
 namespace stages {
 
+// A runnable config: each variant with every block it may set, resolved, so
+// that `ebnn run` on the record makes the same plan.
 json resolved_record(const MergedConfig& merged) {
     json variants = json::array();
     for (const auto& v : merged.variants) {
-        json shown = v.config;
-        for (const char* key : {"name", "seeds", "threads", "$schema", "description"}) shown.erase(key);
-        variants.push_back({{"name", v.name}, {"config", shown}});
+        json shown = {{"name", v.name}};
+        for (const char* key : {"domain_theory", "q_function", "arbitration", "learner", "evaluation"})
+            if (v.config.contains(key)) shown[key] = v.config[key];
+        variants.push_back(shown);
     }
     json record = merged.base;
     record["variants"] = variants;
@@ -98,8 +101,12 @@ std::string slug(const std::string& name) {
 }
 
 ExperimentPlan load_experiment(const fs::path& file, PluginRegistry& registry) {
-    const json document = load_json_file(file);
-    auto plan = parse_experiment(document, file.string(), file.parent_path(), registry);
+    return load_experiment(file, registry, ConfigOverrides{});
+}
+
+ExperimentPlan load_experiment(const fs::path& file, PluginRegistry& registry, const ConfigOverrides& overrides) {
+    const json document = apply_overrides(load_json_file(file), overrides);
+    auto plan = parse_experiment(document, overrides.label(file.string()), file.parent_path(), registry);
     plan.file = file;
     if (plan.name.empty()) plan.name = file.stem().string();
     plan.resolved["name"] = plan.name;

@@ -29,8 +29,8 @@ std::string csv_row(const EpisodeRecord& e, bool with_seconds) {
     return row;
 }
 
-// Every plugin a run of `plan` loads: the environment, the Q functions and
-// the trainers of domain theories, by name, sorted, once each.
+}  // namespace
+
 json plugin_versions(const ExperimentPlan& plan, PluginRegistry& registry) {
     std::vector<std::string> names{plan.environment.plugin};
     for (const auto& v : plan.variants) {
@@ -52,8 +52,6 @@ json plugin_versions(const ExperimentPlan& plan, PluginRegistry& registry) {
     return plugins;
 }
 
-}  // namespace
-
 json seed_streams(std::uint64_t root) {
     json streams = json::object();
     for (const char* name : kStreams) streams[name] = derive_seed(root, name);
@@ -74,12 +72,9 @@ std::string episodes_csv(const RunResult& run, bool with_seconds) {
     return out;
 }
 
-void write_run_record(const fs::path& out_dir, const ExperimentPlan& plan, const std::vector<std::uint64_t>& seeds,
-                      int threads, PluginRegistry& registry) {
-    json resolved = plan.resolved;
-    resolved["seeds"] = seeds;
-    resolved["threads"] = threads;
-    write_file_atomically(out_dir / "config.resolved.json", resolved.dump(2) + "\n");
+void write_run_record(const fs::path& out_dir, const json& config, const ExperimentPlan& plan,
+                      const std::vector<std::uint64_t>& seeds, PluginRegistry& registry) {
+    write_file_atomically(out_dir / "config.resolved.json", config.dump(2) + "\n");
     const json versions = {{"ebnn", kVersion}, {"plugin_api", kPluginApiVersion}, {"plugins", plugin_versions(plan, registry)}};
     write_file_atomically(out_dir / "versions.json", versions.dump(2) + "\n");
     json seed_list = json::array();
@@ -87,16 +82,19 @@ void write_run_record(const fs::path& out_dir, const ExperimentPlan& plan, const
     write_file_atomically(out_dir / "seeds.json", seed_list.dump(2) + "\n");
 }
 
-void write_run_csv(const fs::path& out_dir, const VariantPlan& variant, const RunResult& run) {
-    write_file_atomically(out_dir / "runs" / fmt::format("{}-seed{}.csv", variant.file_stem, run.seed),
-                          episodes_csv(run));
+std::string timings_csv(const std::vector<RunResult>& runs) {
+    std::string out = "variant,seed,episode,seconds\n";
+    for (const auto& r : runs)
+        for (const auto& e : r.episodes) out += fmt::format("\"{}\",{},{},{:.4f}\n", r.variant, r.seed, e.episode, e.seconds);
+    return out;
 }
 
 void write_results(const fs::path& out_dir, const ExperimentResult& result) {
-    std::string csv = std::string("variant,seed,") + kCsvHeader + ",seconds\n";
+    std::string csv = std::string("variant,seed,") + kCsvHeader + "\n";
     for (const auto& r : result.runs)
-        for (const auto& e : r.episodes) csv += fmt::format("\"{}\",{},{}\n", r.variant, r.seed, csv_row(e, true));
+        for (const auto& e : r.episodes) csv += fmt::format("\"{}\",{},{}\n", r.variant, r.seed, csv_row(e, false));
     write_file_atomically(out_dir / "episodes.csv", csv);
+    write_file_atomically(out_dir / "timings.csv", timings_csv(result.runs));
     if (std::any_of(result.runs.begin(), result.runs.end(), [](const RunResult& r) { return !r.conditions.empty(); }))
         write_file_atomically(out_dir / "conditions.csv", conditions_csv(result.runs));
     write_file_atomically(out_dir / "summary.json", result.summary.dump(2) + "\n");

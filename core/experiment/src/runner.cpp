@@ -4,10 +4,14 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <thread>
+
+#include <fmt/format.h>
 
 #include "ebnn/arbitration.hpp"
 #include "ebnn/error.hpp"
 #include "ebnn/experiment/domain_theory_store.hpp"
+#include "ebnn/experiment/run_folder.hpp"
 #include "ebnn/experiment/thread_scheduler.hpp"
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
@@ -49,14 +53,23 @@ rl::QFunction build_q_function(const ExperimentPlan& plan, const VariantPlan& va
 /// The variant's action models (null for induction), noted in `result`.
 std::shared_ptr<const rl::ActionModels> action_models(const ExperimentPlan& plan, const VariantPlan& variant,
                                                       std::uint64_t seed, PluginRegistry& registry,
-                                                      DomainTheoryCache& cache, RunResult& result) {
+                                                      DomainTheoryCache& cache, RunResult& result,
+                                                      const MessageSink& message) {
     const DomainTheoryPlan& dt = variant.domain_theory;
     StoredActionModels stored;
     if (dt.source == DomainTheoryPlan::Source::none) return nullptr;
     if (dt.source == DomainTheoryPlan::Source::saved)
         stored = load_domain_theory(dt.saved_dir, registry, plan.domain_theory_fit(), dt.path_at);
-    else
+    else {
+        // Training takes long (thousands of examples per action): say so, once it is done too.
+        const auto t0 = Clock::now();
+        if (message) message(fmt::format("domain theory for {} seed {}: loading from the cache or training ({})",
+                                         variant.name, seed, dt.training.plugin));
         stored = cache.get(dt.for_run(seed));
+        if (message && stored.trained_now)
+            message(fmt::format("domain theory for {} seed {}: trained in {:.1f} s, test RMS {:.4f}", variant.name,
+                                seed, seconds_since(t0), stored.test_rms));
+    }
     result.domain_theory_rms = stored.test_rms;
     result.domain_theory_dir = stored.dir.string();
     return stored.models;
@@ -70,11 +83,11 @@ std::vector<std::uint64_t> test_starts(int count, std::uint64_t seed) {
 }
 
 void build_run(BuiltRun& run, const ExperimentPlan& plan, const VariantPlan& variant, std::uint64_t seed,
-               PluginRegistry& registry, DomainTheoryCache& cache, RunResult& result) {
+               PluginRegistry& registry, DomainTheoryCache& cache, RunResult& result, const MessageSink& message) {
     run.env = registry.create_environment(plan.environment.plugin, plan.environment.params,
                                           plan.environment.params_at);
     rl::QFunction q = build_q_function(plan, variant, seed, registry);
-    auto models = action_models(plan, variant, seed, registry, cache, result);
+    auto models = action_models(plan, variant, seed, registry, cache, result, message);
     run.arbitration = make_arbitration(variant.arbitration, variant.arbitration_at);
     run.learner = std::make_unique<rl::Learner>(*run.env, std::move(q), std::move(models), *run.arbitration,
                                                 variant.learner, derive_seed(seed, "exploration"));
@@ -137,39 +150,46 @@ fs::path cache_root(const ExperimentPlan& plan, const RunOptions& options) {
     return out.parent_path() / "domain-theory-cache";
 }
 
-// The run folder first (its errors name it), then the cache folder: one
-// that cannot be made (a file in the way) fails before anything is
-// written, and takes the run folder it just made with it.
-void make_folders(const ExperimentPlan& plan, const RunOptions& options, const fs::path& cache) {
-    const bool write = !options.out_dir.empty();
-    const bool out_existed = write && fs::exists(options.out_dir);
-    if (write) fs::create_directories(options.out_dir / "runs");
-    if (!plan.trains_domain_theories()) return;
-    std::error_code error;
-    fs::create_directories(cache, error);
-    if (error || !fs::is_directory(cache)) {
-        if (write && !out_existed) fs::remove_all(options.out_dir);
-        throw Error(cache.string() + ": cannot use as the domain-theory cache folder: " +
-                    (error ? error.message() : "not a directory"));
+// The cache folder before the run folder: one that cannot be made (a file
+// in the way) fails before anything of the run is written.
+void make_folders(const ExperimentPlan& plan, const RunFolder* folder, const fs::path& cache) {
+    if (plan.trains_domain_theories()) {
+        std::error_code error;
+        fs::create_directories(cache, error);
+        if (error || !fs::is_directory(cache))
+            throw Error(cache.string() + ": cannot use as the domain-theory cache folder: " +
+                        (error ? error.message() : "not a directory"));
     }
+    if (folder) make_run_folder(*folder);
 }
 
-struct Job {
-    const VariantPlan* variant;
-    std::uint64_t seed;
-};
+// A unit another process ran, from its files. On a shared file system a file
+// another host just renamed into place can stay invisible for a while
+// (cached negative lookups), so with several processes a missing unit is
+// looked for again for up to a minute.
+RunResult read_finished_unit(const fs::path& dir, const Unit& unit, int processes) {
+    const auto give_up = Clock::now() + std::chrono::seconds(processes > 1 ? 60 : 0);
+    for (;;) {
+        if (auto run = read_unit(dir, unit)) return std::move(*run);
+        if (Clock::now() >= give_up)
+            throw Error((dir / "runs").string() + ": the files of unit " + unit.id() +
+                        " are missing, though every process reported its units done");
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
+}
 
 }  // namespace
 
 RunResult run_single(const ExperimentPlan& plan, const VariantPlan& variant, std::uint64_t seed,
                      PluginRegistry& registry, DomainTheoryCache& cache,
-                     const std::function<void(const RunResult&, const EpisodeRecord&)>& on_episode) {
+                     const std::function<void(const RunResult&, const EpisodeRecord&)>& on_episode,
+                     const MessageSink& on_message) {
     const auto t_run = Clock::now();
     RunResult result;
     result.variant = variant.name;
     result.seed = seed;
     BuiltRun run;
-    build_run(run, plan, variant, seed, registry, cache, result);
+    build_run(run, plan, variant, seed, registry, cache, result, on_message);
     train(run, variant, seed, result, on_episode);
     test_conditions(run, variant, registry, result);
     result.seconds = seconds_since(t_run);
@@ -183,37 +203,79 @@ ExperimentResult run_experiment(const ExperimentPlan& plan, PluginRegistry& regi
     ThreadScheduler own_threads(threads);
     UnitScheduler& scheduler = options.scheduler ? *options.scheduler : own_threads;
     const bool write = !options.out_dir.empty();
+    const auto units = units_of(plan, seeds);
+    const nlohmann::json config = run_config(plan, seeds, threads);
+    // Decided by every process from the same files, before any is written.
+    RunFolder folder;
+    if (write) folder = plan_run_folder(options.out_dir, options.existing, config, units);
+    std::vector<bool> kept(units.size(), false);
+    for (auto i : folder.kept) kept[i] = true;
+    std::vector<std::size_t> todo;
+    for (std::size_t i = 0; i < units.size(); ++i)
+        if (!kept[i]) todo.push_back(i);
+
     const fs::path cache_dir = cache_root(plan, options);
     DomainTheoryCache cache(cache_dir, registry);
     if (scheduler.leader()) {
-        make_folders(plan, options, cache_dir);
-        if (write) write_run_record(options.out_dir, plan, seeds, threads, registry);
+        make_folders(plan, write ? &folder : nullptr, cache_dir);
+        if (write) {
+            write_run_record(folder.work, config, plan, seeds, registry);
+            append_provenance(folder.work, {options.command_line, threads, scheduler.processes(),
+                                            plugin_versions(plan, registry)});
+            write_status(folder.work, kRunning, units);
+        }
     }
     scheduler.barrier();
 
-    std::vector<Job> jobs;
-    for (const auto& v : plan.variants)
-        for (auto s : seeds) jobs.push_back({&v, s});
-    std::vector<std::size_t> units(jobs.size());
-    for (std::size_t i = 0; i < units.size(); ++i) units[i] = i;
-    std::mutex progress_mutex;
-    std::vector<std::optional<RunResult>> ran(jobs.size());
-    scheduler.run(units, [&](std::size_t i) {
-        const Job& job = jobs[i];
-        auto result = run_single(plan, *job.variant, job.seed, registry, cache,
-                                 [&](const RunResult& r, const EpisodeRecord& rec) {
-                                     if (!options.progress) return;
-                                     std::lock_guard lock(progress_mutex);
-                                     options.progress(r, rec, job.variant->episodes);
-                                 });
-        if (write) write_run_csv(options.out_dir, *job.variant, result);
-        ran[i] = std::move(result);
-    });
+    long long episodes_to_do = 0;
+    for (auto i : todo) episodes_to_do += units[i].variant->episodes;
+    if (options.on_start) options.on_start(units.size(), folder.kept.size(), episodes_to_do);
+    std::mutex mutex;  // serialises the callbacks, `ran` and the status
+    std::vector<std::optional<RunResult>> ran(units.size());
+    std::size_t done = folder.kept.size();
+    const MessageSink message = [&](const std::string& text) {
+        if (!options.on_message) return;
+        std::lock_guard lock(mutex);
+        options.on_message(text);
+    };
+    try {
+        scheduler.run(todo, [&](std::size_t i) {
+            const Unit& unit = units[i];
+            auto result = run_single(
+                plan, *unit.variant, unit.seed, registry, cache,
+                [&](const RunResult& r, const EpisodeRecord& rec) {
+                    if (!options.progress) return;
+                    std::lock_guard lock(mutex);
+                    options.progress(r, rec, unit.variant->episodes);
+                },
+                message);
+            if (write) write_unit(folder.work, unit, result);
+            std::lock_guard lock(mutex);
+            ++done;
+            if (write && scheduler.leader()) write_status(folder.work, kRunning, units);
+            if (options.on_unit) options.on_unit(result, done, units.size());
+            ran[i] = std::move(result);
+        });
+    } catch (const std::exception& e) {
+        if (write && scheduler.leader()) write_status(folder.work, kFailed, units, e.what());
+        throw;
+    }
     scheduler.barrier();
+
     ExperimentResult out;
-    for (auto& r : ran) out.runs.push_back(std::move(*r));
+    if (!scheduler.leader()) {
+        for (auto& r : ran)
+            if (r) out.runs.push_back(std::move(*r));
+        return out;
+    }
+    for (std::size_t i = 0; i < units.size(); ++i)
+        out.runs.push_back(ran[i] ? std::move(*ran[i]) : read_finished_unit(folder.work, units[i], scheduler.processes()));
     out.summary = make_summary(plan, out.runs, seconds_since(t0), threads);
-    if (write && scheduler.leader()) write_results(options.out_dir, out);
+    if (write) {
+        write_results(folder.work, out);
+        write_status(folder.work, kComplete, units);
+        publish_run_folder(folder);
+    }
     return out;
 }
 

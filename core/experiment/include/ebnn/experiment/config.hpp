@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ebnn/error.hpp"
+#include "ebnn/experiment/overrides.hpp"
 #include "ebnn/experiment/plan.hpp"
 
 namespace ebnn {
@@ -60,6 +61,12 @@ const nlohmann::json& experiment_schema();
 /// Load a config file and make its plan. Throws ConfigError, PluginError,
 /// DimensionError or ModelFileError naming the file and the JSON path.
 ExperimentPlan load_experiment(const std::filesystem::path& file, PluginRegistry& registry);
+
+/// The same with command-line changes applied to the file's document
+/// (overrides.hpp); errors name the file with the changes, e.g.
+/// "exp.json (with --set learner.episodes=0): /learner/episodes: ...".
+ExperimentPlan load_experiment(const std::filesystem::path& file, PluginRegistry& registry,
+                               const ConfigOverrides& overrides);
 
 /// The same for a parsed document; `label` names it in errors, relative
 /// domain-theory paths are taken relative to `base_dir`.

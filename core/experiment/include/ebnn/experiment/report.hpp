@@ -1,9 +1,12 @@
 #pragma once
-// The files of a run folder (the summary itself: summary.hpp):
-//   config.resolved.json  versions.json  seeds.json    (the run record, written first)
-//   runs/<variant>-seed<seed>.csv  episodes.csv  conditions.csv  summary.json
-// conditions.csv only when some variant has evaluation.conditions. These
-// are output documents; the settings of a run come from its plan.
+// The shared files of a run folder (the layout and the files of each unit:
+// run_folder.hpp; the summary itself: summary.hpp): the run record
+// (config.resolved.json, versions.json, seeds.json, written first) and the
+// results of all units (episodes.csv, timings.csv, conditions.csv,
+// summary.json). conditions.csv only when some variant has
+// evaluation.conditions. Wall-clock times go to timings.csv alone, so that
+// the other files compare byte for byte. These are output documents; the
+// settings of a run come from its plan.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -28,16 +31,20 @@ struct ExperimentResult {
 /// The named seed streams of one run.
 nlohmann::json seed_streams(std::uint64_t root);
 
-/// config.resolved.json, versions.json and seeds.json of a run of `plan`
-/// with these seeds and threads, into `out_dir`.
-void write_run_record(const std::filesystem::path& out_dir, const ExperimentPlan& plan,
-                      const std::vector<std::uint64_t>& seeds, int threads, PluginRegistry& registry);
+/// Every plugin a run of `plan` loads (the environment, the Q functions and
+/// the trainers of domain theories), by name, sorted, once each, with versions.
+nlohmann::json plugin_versions(const ExperimentPlan& plan, PluginRegistry& registry);
 
-/// runs/<variant>-seed<seed>.csv of one run.
-void write_run_csv(const std::filesystem::path& out_dir, const VariantPlan& variant, const RunResult& run);
+/// config.resolved.json (`config`: run_config() of run_folder.hpp),
+/// versions.json and seeds.json of a run of `plan` with these seeds, into `out_dir`.
+void write_run_record(const std::filesystem::path& out_dir, const nlohmann::json& config, const ExperimentPlan& plan,
+                      const std::vector<std::uint64_t>& seeds, PluginRegistry& registry);
 
-/// episodes.csv, conditions.csv (if any run has conditions) and summary.json.
+/// episodes.csv, timings.csv, conditions.csv (if any run has conditions) and summary.json.
 void write_results(const std::filesystem::path& out_dir, const ExperimentResult& result);
+
+/// timings.csv: variant,seed,episode,seconds (the wall-clock time of each episode).
+std::string timings_csv(const std::vector<RunResult>& runs);
 
 /// Per-episode CSV of one run (header + rows); `with_seconds` false leaves
 /// the wall-clock column out (for comparisons).

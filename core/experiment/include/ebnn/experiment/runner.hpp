@@ -8,10 +8,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "ebnn/experiment/plan.hpp"
 #include "ebnn/experiment/report.hpp"
+#include "ebnn/experiment/run_folder.hpp"
 #include "ebnn/experiment/summary.hpp"
 #include "ebnn/experiment/results.hpp"
 
@@ -24,21 +26,41 @@ namespace ebnn::experiment {
 class DomainTheoryCache;
 class UnitScheduler;
 
+/// Receives a line for a person (a domain theory trains, say); may be empty.
+using MessageSink = std::function<void(const std::string&)>;
+
 struct RunOptions {
-    std::filesystem::path out_dir;     ///< the run folder; empty: write nothing
+    std::filesystem::path out_dir;     ///< the run folder (run_folder.hpp); empty: write nothing
+    ExistingRun existing = ExistingRun::refuse;  ///< what to do if out_dir holds a run
     int threads = 0;                   ///< 0: the plan's
     std::vector<std::uint64_t> seeds;  ///< empty: the plan's
     /// Where the units run; null: a ThreadScheduler with `threads` threads.
     UnitScheduler* scheduler = nullptr;
-    /// Called (serialised) after every episode; may be empty.
+    /// For provenance.json: the command line that started the run.
+    std::vector<std::string> command_line;
+    // Progress, for a person; every callback may be empty and is called
+    // serialised (never two at once), in the process that ran the unit.
+    /// Once, before the first unit: all units, those kept from the run
+    /// resumed, and the episodes of the units still to run.
+    std::function<void(std::size_t units, std::size_t kept, long long episodes)> on_start;
+    /// After every episode.
     std::function<void(const RunResult& run, const EpisodeRecord& last, int episodes)> progress;
+    /// After every unit this process ran, with the units done so far (kept ones included).
+    std::function<void(const RunResult& run, std::size_t done, std::size_t units)> on_unit;
+    /// While domain theories train.
+    MessageSink on_message;
 };
 
 /// One (variant, seed) run.
 RunResult run_single(const ExperimentPlan& plan, const VariantPlan& variant, std::uint64_t seed,
                      PluginRegistry& registry, DomainTheoryCache& cache,
-                     const std::function<void(const RunResult&, const EpisodeRecord&)>& on_episode = {});
+                     const std::function<void(const RunResult&, const EpisodeRecord&)>& on_episode = {},
+                     const MessageSink& on_message = {});
 
+/// Runs every unit not yet done in the run folder, then writes the results.
+/// With a scheduler of several processes, every process calls it; only the
+/// leader writes the shared files and returns the summary, the others
+/// return the runs they ran and an empty summary.
 ExperimentResult run_experiment(const ExperimentPlan& plan, PluginRegistry& registry, const RunOptions& options);
 
 }  // namespace ebnn::experiment
