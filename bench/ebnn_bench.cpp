@@ -3,7 +3,7 @@
 // on the cells of bench/cases.json. Prints a table; --csv writes the rows.
 //
 //   forward   predict_batch on the whole batch
-//   vjp       one vjp(x_i, v_i) call per example, random cotangents v_i
+//   vjp       one vjp_batch(X, V, Out) call on the batch, random cotangents v_i
 //   jacobian  one jacobian(x_i, J_i) call per example (full output x input J)
 //   fit_minibatch  fit() with epochs = 1 on values + slopes (alpha_i =
 //             slope_weight), mini-batches of fit.batch_size, no validation
@@ -76,9 +76,7 @@ Measurement run_cell(Approximator& model, const std::string& op, Index n, Rng& r
     if (op == "vjp") {
         const Matrix V = normal_matrix(rng, out, n, 1.0);
         Matrix G(in, n);
-        return measure([&] {
-            for (Index i = 0; i < n; ++i) model.vjp(X.col(i), V.col(i), G.col(i));
-        }, n, budget);
+        return measure([&] { model.vjp_batch(X, V, G); }, n, budget);
     }
     if (op == "jacobian") {
         Matrix Js(out * in, n);  // every J_i kept, as a batched peer returns them all
@@ -105,7 +103,7 @@ std::string csv_header() {
 /// How a cell's operation is done, for the combined table.
 std::string method(const std::string& op, long fit_batch) {
     if (op == "forward") return "predict_batch";
-    if (op == "vjp") return "vjp per example";
+    if (op == "vjp") return "vjp_batch";
     if (op == "jacobian") return "jacobian per example";
     return fmt::format("fit epochs=1 batch_size={}", fit_batch);
 }

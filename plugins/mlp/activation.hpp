@@ -27,6 +27,16 @@ void derivative_into(Activation f, const Eigen::MatrixBase<DA>& a, Eigen::Matrix
     }
 }
 
+/// g <- act'(z) . g, in place, with act' from a = act(z) (a backward step).
+template <class DA, class DG>
+void scale_by_derivative(Activation f, const Eigen::MatrixBase<DA>& a, Eigen::MatrixBase<DG>& g) {
+    switch (f) {
+        case Activation::sigmoid: g.array() *= a.array() * (1.0 - a.array()); break;
+        case Activation::tanh: g.array() *= 1.0 - a.array().square(); break;
+        case Activation::linear: break;
+    }
+}
+
 /// dz += act''(z) . R, with act'' from a = act(z) and d1 = act'(z).
 template <class DA, class DD, class DR, class DZ>
 void add_second_derivative_term(Activation f, const Eigen::MatrixBase<DA>& a,

@@ -127,6 +127,20 @@ void MlpApproximator::predict_and_vjp(ConstVectorRef x, ConstVectorRef v, Vector
     folded_.forward_vjp(x, v, y, out, thread_scratch(folded_.vjp_scratch()));
 }
 
+void MlpApproximator::vjp_batch(ConstMatrixRef X, ConstMatrixRef V, MatrixRef Out) const {
+    if (X.rows() != input_dim() || V.rows() != output_dim() || Out.rows() != input_dim() ||
+        V.cols() != X.cols() || Out.cols() != X.cols())
+        throw DimensionError("mlp: vjp_batch expects " + std::to_string(input_dim()) + " x n inputs and outputs and " +
+                             std::to_string(output_dim()) + " x n cotangents");
+    // Chunks keep the activations cache-resident and the scratch bounded.
+    constexpr Index kChunk = 256;
+    double* scratch = thread_scratch(folded_.vjp_batch_scratch(std::min(kChunk, X.cols())));
+    for (Index c = 0; c < X.cols(); c += kChunk) {
+        const Index n = std::min(kChunk, X.cols() - c);
+        folded_.vjp_batch(X.middleCols(c, n), V.middleCols(c, n), Out.middleCols(c, n), scratch);
+    }
+}
+
 void MlpApproximator::jacobian(ConstVectorRef x, MatrixRef J) const {
     if (x.size() != input_dim() || J.rows() != output_dim() || J.cols() != input_dim())
         throw DimensionError("mlp: jacobian expects x of size " + std::to_string(input_dim()) +
@@ -216,8 +230,9 @@ FitReport MlpApproximator::fit(const TrainingSet& data) {
     Network candidate = !options_.warm_start ? initial_
                         : fitted_            ? rescale(net_, scaler_, scaler)
                                              : net_;
-    const FitReport report =
-        train(candidate, d, training, validation, options_.training, shuffle_rng_, scratch_);
+    // The final losses are evaluated once, below, in the caller's units.
+    const FitReport report = train(candidate, d, training, validation, options_.training, shuffle_rng_,
+                                   scratch_, FinalLosses::skip);
     Network folded = rescale(candidate, scaler, Scaler::identity(in, out));
     FitReport result = report;
     {

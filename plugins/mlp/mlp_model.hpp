@@ -38,6 +38,9 @@ public:
     void vjp(ConstVectorRef x, ConstVectorRef v, VectorRef out) const override;
     void predict_and_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef y,
                          VectorRef out) const override;
+    /// One matrix pass per chunk of columns: agrees with vjp up to rounding.
+    void vjp_batch(ConstMatrixRef X, ConstMatrixRef V, MatrixRef Out) const override;
+    bool vjp_batch_exact() const override { return false; }
     void jacobian(ConstVectorRef x, MatrixRef J) const override;
 
     bool supports_slopes() const override { return true; }

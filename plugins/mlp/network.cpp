@@ -106,11 +106,7 @@ void Network::forward_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef y, Vecto
     for (int l = L - 1; l >= 0; --l) {
         const CMapV a(acts + offset, sizes_[l + 1]);
         MapV gz(buf[cur], sizes_[l + 1]);
-        switch (activation(l)) {  // gz <- act'(z) * g, in place
-            case Activation::sigmoid: gz.array() *= a.array() * (1.0 - a.array()); break;
-            case Activation::tanh: gz.array() *= 1.0 - a.array().square(); break;
-            case Activation::linear: break;
-        }
+        scale_by_derivative(activation(l), a, gz);  // gz <- act'(z) * g
         if (l == 0) {
             out.noalias() = weight(0).transpose() * gz;
         } else {
@@ -118,6 +114,40 @@ void Network::forward_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef y, Vecto
             next.noalias() = weight(l).transpose() * gz;
             cur = 1 - cur;
             offset -= sizes_[l];
+        }
+    }
+}
+
+void Network::vjp_batch(ConstMatrixRef X, ConstMatrixRef V, MatrixRef Out, double* scratch) const {
+    const Index n = X.cols();
+    const int L = num_layers();
+    // Layer l's activations A_{l+1} (sizes[l+1] x n) back to back, then two
+    // max_width x n buffers for the backward pass.
+    double* acts = scratch;
+    Index offset = 0;
+    for (int l = 0; l < L; ++l) {
+        MapM A(acts + offset, sizes_[l + 1], n);
+        if (l == 0)
+            A.noalias() = weight(0) * X;
+        else
+            A.noalias() = weight(l) * Eigen::Map<const Matrix>(acts + offset - sizes_[l] * n, sizes_[l], n);
+        A.colwise() += bias(l);
+        activate(activation(l), A);
+        if (l + 1 < L) offset += sizes_[l + 1] * n;
+    }
+    double* buf[2] = {scratch + activations_size_ * n, scratch + (activations_size_ + max_width_) * n};
+    MapM(buf[0], output_dim(), n) = V;
+    int cur = 0;
+    for (int l = L - 1; l >= 0; --l) {
+        const Eigen::Map<const Matrix> A(acts + offset, sizes_[l + 1], n);
+        MapM G(buf[cur], sizes_[l + 1], n);
+        scale_by_derivative(activation(l), A, G);  // G <- act'(Z) . G
+        if (l == 0) {
+            Out.noalias() = weight(0).transpose() * G;
+        } else {
+            MapM(buf[1 - cur], sizes_[l], n).noalias() = weight(l).transpose() * G;
+            cur = 1 - cur;
+            offset -= sizes_[l] * n;
         }
     }
 }

@@ -66,6 +66,7 @@ public:
     /// Doubles of scratch each method below needs.
     Index forward_scratch(Index n) const { return 2 * max_width_ * n; }
     Index vjp_scratch() const { return activations_size_ + 2 * max_width_; }
+    Index vjp_batch_scratch(Index n) const { return (activations_size_ + 2 * max_width_) * n; }
     Index jacobian_scratch() const {
         return activations_size_ + max_width_ + 2 * max_width_ * std::max(input_dim(), output_dim());
     }
@@ -75,6 +76,11 @@ public:
     /// y = f(x) (if y is non-empty) and out = J(x)^T v: one forward, one backward pass.
     void forward_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef y, VectorRef out,
                      double* scratch) const;
+    /// Out.col(i) = J(X.col(i))^T V.col(i) for every column: one forward and
+    /// one backward pass over the whole batch, as matrix products (their sums
+    /// run in another order than forward_vjp's, so columns agree with it up
+    /// to rounding).
+    void vjp_batch(ConstMatrixRef X, ConstMatrixRef V, MatrixRef Out, double* scratch) const;
     /// J (output x input): forward-mode tangents or one backward pass per
     /// output, whichever propagates the narrower matrix.
     void jacobian(ConstVectorRef x, MatrixRef J, double* scratch) const;

@@ -113,7 +113,7 @@ FitReport train(Network& net, const DataView& data, const std::vector<Index>& tr
 
 FitReport train(Network& net, const DataView& data, const std::vector<Index>& train_idx,
                 const std::vector<Index>& validation, const TrainOptions& options, Rng& shuffle,
-                TrainScratch& scratch) {
+                TrainScratch& scratch, FinalLosses final_losses) {
     FitReport report;
     report.validation_loss = std::numeric_limits<double>::quiet_NaN();
     if (train_idx.empty()) return report;
@@ -168,10 +168,11 @@ FitReport train(Network& net, const DataView& data, const std::vector<Index>& tr
         net.parameters() = best_params;
         report.validation_loss = best;
     }
-    const Losses t = evaluate(net, data, train_idx, gather, ws);
-    require_finite(t.value + t.slope, report.epochs, "training");
     if (!net.parameters().allFinite())
         throw NumericalError("mlp: weights became NaN or infinite in training");
+    if (final_losses == FinalLosses::skip) return report;
+    const Losses t = evaluate(net, data, train_idx, gather, ws);
+    require_finite(t.value + t.slope, report.epochs, "training");
     report.value_loss = t.value;
     report.slope_loss = t.slope;
     return report;

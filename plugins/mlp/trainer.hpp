@@ -75,13 +75,20 @@ Losses mean_losses(const Network& net, const DataView& data, const std::vector<I
                    TrainScratch& scratch);
 Losses mean_losses(const Network& net, const DataView& data, const std::vector<Index>& idx);
 
+/// Whether train() ends with a pass over the training examples for the
+/// report's value_loss and slope_loss. A caller that evaluates the final
+/// losses itself (MlpApproximator::fit, in the caller's units) skips it;
+/// the weights are the same either way.
+enum class FinalLosses { report, skip };
+
 /// Trains `net` on the examples `train` of `data`, stopping early on the
 /// examples `validation` (none: every epoch runs, validation_loss is NaN).
 /// Reported losses are means, in the units of `data`, after the last (or the
-/// restored best) epoch. Throws NumericalError on a NaN/inf loss.
+/// restored best) epoch (0 with FinalLosses::skip). Throws NumericalError on
+/// a NaN/inf loss or weights.
 FitReport train(Network& net, const DataView& data, const std::vector<Index>& train,
                 const std::vector<Index>& validation, const TrainOptions& options, Rng& shuffle,
-                TrainScratch& scratch);
+                TrainScratch& scratch, FinalLosses final_losses = FinalLosses::report);
 FitReport train(Network& net, const DataView& data, const std::vector<Index>& train,
                 const std::vector<Index>& validation, const TrainOptions& options, Rng& shuffle);
 

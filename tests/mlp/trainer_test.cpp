@@ -68,3 +68,29 @@ TEST_CASE("mlp trainer: SGD with momentum and Adam both fit a smooth function") 
         CHECK(report.value_loss < 0.15);  // noise variance is 0.053
     }
 }
+
+TEST_CASE("mlp trainer: skipping the final losses leaves the training itself unchanged") {
+    const auto d = noisy_sine(40, 5);
+    std::vector<Index> idx(40);
+    std::iota(idx.begin(), idx.end(), Index{0});
+    const std::vector<Index> validation(idx.begin(), idx.begin() + 10), train(idx.begin() + 10, idx.end());
+    ebnn::mlp::TrainOptions options;
+    options.epochs = 60;
+    options.patience = 10;
+    Network a({1, 6, 1}, Activation::sigmoid, Activation::linear);
+    ebnn::Rng init(4);
+    a.initialize(init, 2.0);
+    Network b = a;
+    ebnn::Rng shuffle_a(9), shuffle_b(9);
+    ebnn::mlp::TrainScratch scratch_a, scratch_b;
+    const auto with = ebnn::mlp::train(a, d, train, validation, options, shuffle_a, scratch_a);
+    const auto without = ebnn::mlp::train(b, d, train, validation, options, shuffle_b, scratch_b,
+                                          ebnn::mlp::FinalLosses::skip);
+    CHECK(a.parameters() == b.parameters());
+    CHECK(with.epochs == without.epochs);
+    CHECK(with.early_stopped == without.early_stopped);
+    CHECK(with.validation_loss == without.validation_loss);
+    CHECK(with.value_loss > 0.0);
+    CHECK(without.value_loss == 0.0);  // not evaluated
+    CHECK(without.slope_loss == 0.0);
+}

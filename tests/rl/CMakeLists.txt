@@ -9,6 +9,7 @@ ebnn_add_test(NAME test_rl SOURCES
   determinism_test.cpp
   learning_test.cpp
   q_function_test.cpp
+  q_gradients_test.cpp
   conditions_test.cpp)
 foreach(dep ebnn_test_plugins ebnn-mlp ebnn-nearest ebnn-simworld)
   if(TARGET ${dep})

@@ -24,6 +24,10 @@ void DifferentiableModel::predict_and_vjp(ConstVectorRef x, ConstVectorRef v, Ve
     vjp(x, v, out);
 }
 
+void DifferentiableModel::vjp_batch(ConstMatrixRef X, ConstMatrixRef V, MatrixRef Out) const {
+    for (Index i = 0; i < X.cols(); ++i) vjp(X.col(i), V.col(i), Out.col(i));
+}
+
 void DifferentiableModel::jacobian(ConstVectorRef x, MatrixRef J) const {
     Vector unit = Vector::Zero(output_dim());
     Vector row(input_dim());
@@ -59,6 +63,17 @@ Vector DifferentiableModel::vjp_at(ConstVectorRef x, ConstVectorRef v) const {
     Vector out(input_dim());
     vjp(x, v, out);
     return out;
+}
+
+Matrix DifferentiableModel::vjp_many(ConstMatrixRef X, ConstMatrixRef V) const {
+    if (X.rows() != input_dim() || V.rows() != output_dim() || V.cols() != X.cols())
+        throw DimensionError("vjp_many expects " + std::to_string(input_dim()) + " x n inputs and " +
+                             std::to_string(output_dim()) + " x n cotangents, got " +
+                             std::to_string(X.rows()) + " x " + std::to_string(X.cols()) + " and " +
+                             std::to_string(V.rows()) + " x " + std::to_string(V.cols()));
+    Matrix Out(input_dim(), X.cols());
+    vjp_batch(X, V, Out);
+    return Out;
 }
 
 Matrix DifferentiableModel::jacobian_at(ConstVectorRef x) const {

@@ -33,10 +33,21 @@ void ActionModels::transition_target(ConstVectorRef s_next, double reward, Vecto
     out[obs_dim_] = reward / payoff_scale_;
 }
 
+namespace {
+
+/// The model-unit target of the calling thread's current explanation
+/// (grow-only: explaining allocates nothing but what it returns).
+VectorRef target_scratch(Index size) {
+    thread_local Vector observed;
+    if (observed.size() < size) observed.resize(size);
+    return observed.head(size);
+}
+
+}  // namespace
+
 Explanation ActionModels::explain(int action, ConstVectorRef s, ConstVectorRef s_next, double reward) const {
-    Vector observed(obs_dim_ + 1);
-    Explanation e{Vector(obs_dim_ + 1), 0.0};
-    e.delta = explain_into(action, s, s_next, reward, observed, e.value);
+    Explanation e{Vector(obs_dim_ + 1), 0.0};  // the result is the only allocation
+    e.delta = explain_into(action, s, s_next, reward, target_scratch(obs_dim_ + 1), e.value);
     return e;
 }
 
@@ -47,7 +58,9 @@ double ActionModels::explain_into(int action, ConstVectorRef s, ConstVectorRef s
 }
 
 double ActionModels::transition_error(int action, ConstVectorRef s, ConstVectorRef s_next, double reward) const {
-    return explain(action, s, s_next, reward).delta;
+    thread_local Vector predicted;  // grow-only, like the target
+    if (predicted.size() < obs_dim_ + 1) predicted.resize(obs_dim_ + 1);
+    return explain_into(action, s, s_next, reward, target_scratch(obs_dim_ + 1), predicted.head(obs_dim_ + 1));
 }
 
 }  // namespace ebnn::rl

@@ -107,10 +107,40 @@ void QFunction::gradient(int action, ConstVectorRef s, VectorRef out) const {
     model.vjp(s, one, out);
 }
 
+void QFunction::gradients(int action, ConstMatrixRef S, MatrixRef Out) const {
+    if (S.rows() != obs_dim_ || Out.rows() != obs_dim_ || Out.cols() != S.cols())
+        throw DimensionError("QFunction::gradients: shapes do not fit");
+    if (!fitted(action)) {
+        Out.setZero();
+        return;
+    }
+    const auto& model = *models_[static_cast<std::size_t>(action)];
+    if (!model.vjp_batch_exact()) {  // a matrix pass would round differently from gradient()
+        for (Index i = 0; i < S.cols(); ++i) gradient(action, S.col(i), Out.col(i));
+        return;
+    }
+    thread_local Matrix cotangents;  // scratch: grows, never shrinks
+    if (cotangents.cols() < S.cols()) cotangents.resize(1, S.cols());
+    auto V = cotangents.leftCols(S.cols());
+    V.setConstant(value_scale_);
+    model.vjp_batch(S, V, Out);
+    if (std::isfinite(lo_) || std::isfinite(hi_)) {
+        Eigen::Matrix<double, 1, 1> y;
+        for (Index i = 0; i < S.cols(); ++i) {
+            model.predict_one(S.col(i), y);
+            const double v = value_scale_ * y[0];
+            if (v < lo_ || v > hi_) Out.col(i).setZero();
+        }
+    }
+}
+
 FitReport QFunction::fit(int action, TrainingSet data) {
     if (trainable_.empty()) throw Error("this Q function is fixed; it cannot be fitted");
-    data.targets /= value_scale_;
-    if (data.has_slopes()) data.slopes /= value_scale_;
+    // In place on the caller's (moved-in) set; dividing by 1 would change nothing.
+    if (value_scale_ != 1.0) {
+        data.targets /= value_scale_;
+        if (data.has_slopes()) data.slopes /= value_scale_;
+    }
     const auto report = trainable_[static_cast<std::size_t>(action)]->fit(data);
     fitted_[static_cast<std::size_t>(action)] = true;
     return report;

@@ -1,5 +1,8 @@
 #include "ebnn/rl/td_targets.hpp"
 
+#include <algorithm>
+#include <vector>
+
 #include "ebnn/error.hpp"
 
 namespace ebnn::rl {
@@ -30,7 +33,37 @@ Matrix td_slopes(const Episode& episode, const Matrix& q_values, const QFunction
     if (models.observation_dim() != n || q.observation_dim() != n)
         throw DimensionError("td_slopes: episode, Q and action models disagree on the observation size");
     Matrix g(n, T);
-    Vector grad_q(n), cot(n);
+    if (T == 0) return g;
+    // What is batched: the gradients of Q at the observed s_{t+1}. They depend
+    // only on the episode and on Q, so they are grouped by greedy action a^
+    // and taken in one QFunction::gradients call per action (one vjp_batch
+    // of that action's Q approximator, where its batch is exact).
+    // What is not: the VJPs through the action models. With lambda > 0,
+    // cot_t needs g_{t+1}, the result of the previous step's VJP (the
+    // lambda-recursion of Eq. 7), so they run back to front one at a time.
+    // (With lambda = 0 they would be independent, but the paper's action
+    // models are mlp nets, whose batched VJP rounds differently from the
+    // per-example one, and the slopes of a run must not depend on batching.)
+    const Index steps = episode.terminated ? T - 1 : T;  // steps whose slope involves dQ/ds at s_{t+1}
+    thread_local Matrix states, grads;                      // scratch: grows, never shrinks
+    thread_local std::vector<Index> column;                 // step t's column in states / grads
+    if (states.rows() != n || states.cols() < steps) {
+        states.resize(n, std::max<Index>(steps, 1));
+        grads.resize(n, std::max<Index>(steps, 1));
+    }
+    column.resize(static_cast<std::size_t>(T));
+    Index filled = 0;
+    for (int a = 0; a < q.action_count(); ++a) {
+        const Index begin = filled;
+        for (Index t = 0; t < steps; ++t)
+            if (greedy_action(q_values, t + 1) == a) {
+                states.col(filled) = episode.states.col(t + 1);
+                column[static_cast<std::size_t>(t)] = filled++;
+            }
+        if (filled > begin)
+            q.gradients(a, states.middleCols(begin, filled - begin), grads.middleCols(begin, filled - begin));
+    }
+    Vector cot(n);
     // The pay-off in reward units is payoff_scale * f_a^pay-off: its slope is
     // the pay-off part pulled back with the cotangent payoff_scale.
     const Eigen::Matrix<double, 1, 1> reward_units(models.payoff_scale());
@@ -43,7 +76,7 @@ Matrix td_slopes(const Episode& episode, const Matrix& q_values, const QFunction
         }
         // cot = d y_t / d s_{t+1}: the slope of Q at the observed s_{t+1},
         // mixed with the lookahead's g_{t+1} as y_t mixes their values (Eq. 4).
-        q.gradient(greedy_action(q_values, t + 1), episode.states.col(t + 1), grad_q);
+        const auto grad_q = grads.col(column[static_cast<std::size_t>(t)]);
         if (t == T - 1)
             cot = s.gamma * grad_q;  // g_T := dQ(s_T, a^)/ds
         else

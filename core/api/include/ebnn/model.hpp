@@ -5,7 +5,10 @@
 //  * every const method is safe to call from several threads at once;
 //  * outputs are written into caller-sized buffers (no hidden allocation on
 //    the hot path);
-//  * vjp(x, v) = v^T * J(x), where J(x) is the output_dim x input_dim Jacobian.
+//  * vjp(x, v) = v^T * J(x), where J(x) is the output_dim x input_dim Jacobian;
+//  * the batched methods (predict_batch, vjp_batch) take one example per
+//    column and, like the others, neither allocate per call nor keep state:
+//    scratch memory is the caller's buffers or grow-only per-thread memory.
 #include "ebnn/export.hpp"
 #include "ebnn/types.hpp"
 
@@ -24,6 +27,18 @@ public:
     /// out (input_dim) = J(x)^T v for v (output_dim).
     virtual void vjp(ConstVectorRef x, ConstVectorRef v, VectorRef out) const = 0;
 
+    /// Out.col(i) (input_dim) = J(X.col(i))^T V.col(i) for X (input_dim x n),
+    /// V (output_dim x n), Out (input_dim x n); Out must not alias X or V.
+    /// Default: vjp column by column. An override may pass the whole batch
+    /// through matrix products, which sum in another order: then its columns
+    /// agree with vjp's up to rounding, and vjp_batch_exact() says so.
+    virtual void vjp_batch(ConstMatrixRef X, ConstMatrixRef V, MatrixRef Out) const;
+
+    /// True when vjp_batch gives, column by column, bit for bit what vjp
+    /// gives (the default loop). Callers whose results must not depend on how
+    /// the work is batched (the Eq. 7 slopes of a run) batch only then.
+    virtual bool vjp_batch_exact() const { return true; }
+
     /// y = f(x) and out = J(x)^T v in one pass. Override when the forward
     /// pass can be shared (chains call this on every stage).
     virtual void predict_and_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef y,
@@ -41,6 +56,7 @@ public:
     Vector predict(ConstVectorRef x) const;
     Matrix predict_many(ConstMatrixRef X) const;
     Vector vjp_at(ConstVectorRef x, ConstVectorRef v) const;
+    Matrix vjp_many(ConstMatrixRef X, ConstMatrixRef V) const;
     Matrix jacobian_at(ConstVectorRef x) const;
 
 protected:

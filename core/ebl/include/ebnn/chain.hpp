@@ -52,16 +52,20 @@ public:
             pad(v, stack.data());
             model_->vjp(x, Eigen::Map<const Vector>(stack.data(), outputs_), out);
         } else {
-            Vector padded(outputs_);
-            pad(v, padded.data());
-            model_->vjp(x, padded, out);
+            vjp_wide(x, v, out);
         }
     }
+    /// One vjp_batch of the model, the cotangents padded once for the batch.
+    void vjp_batch(ConstMatrixRef X, ConstMatrixRef V, MatrixRef Out) const override;
+    bool vjp_batch_exact() const override { return model_->vjp_batch_exact(); }
 
 private:
     // Cotangents of models with up to this many outputs are padded on the
     // stack; the paper's largest action model has 47 outputs.
     static constexpr Index kStackOutputs = 64;
+
+    /// vjp of a model with more outputs, padded in per-thread scratch.
+    void vjp_wide(ConstVectorRef x, ConstVectorRef v, VectorRef out) const;
 
     /// padded (outputs_) = v at the selected outputs, 0 at the others. Plain
     /// loops: for an action model's few outputs, Eigen's dynamic-size block

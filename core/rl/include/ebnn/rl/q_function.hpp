@@ -42,8 +42,15 @@ public:
     void values(ConstMatrixRef S, MatrixRef Q) const;
     /// out = d Q(s, a) / d s (zero before the first fit and where clamped).
     void gradient(int action, ConstVectorRef s, VectorRef out) const;
+    /// Out.col(i) = gradient(action, S.col(i)) for the states S (obs_dim x n),
+    /// bit for bit: the bounds rule is gradient()'s (each state's own
+    /// prediction), and the VJPs are one vjp_batch call when the model's batch
+    /// is exact (DifferentiableModel::vjp_batch_exact), else one vjp per state.
+    void gradients(int action, ConstMatrixRef S, MatrixRef Out) const;
 
     /// Fit Q_a to `data` given in reward units (values 1 x n, slopes 1*obs x n).
+    /// The set is taken by value and rescaled in place: move it in (as the
+    /// learner does) and nothing is copied.
     FitReport fit(int action, TrainingSet data);
 
 private:
