@@ -266,14 +266,18 @@ void write_status(const fs::path& dir, const std::string& state, const std::vect
 
 BuildCommit build_commit(const std::string& version) {
     BuildCommit out;
-    const auto plus = version.find("+g");
+    const auto plus = version.find('+');
     if (plus == std::string::npos) return out;
-    out.commit = version.substr(plus + 2);
+    // "g<hash>", "<tag>-<n>-g<hash>", or a tag alone (a build of a tagged commit).
+    std::string describe = version.substr(plus + 1);
     constexpr std::string_view dirty = ".dirty";
-    if (out.commit.size() > dirty.size() && out.commit.ends_with(dirty)) {
+    if (describe.ends_with(dirty)) {
         out.dirty = true;
-        out.commit.resize(out.commit.size() - dirty.size());
+        describe.resize(describe.size() - dirty.size());
     }
+    const auto g = describe.rfind("-g");
+    if (g != std::string::npos) out.commit = describe.substr(g + 2);
+    else out.commit = describe.starts_with("g") ? describe.substr(1) : describe;
     return out;
 }
 

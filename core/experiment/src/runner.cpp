@@ -1,5 +1,6 @@
 #include "ebnn/experiment/runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <mutex>
@@ -163,6 +164,16 @@ void make_folders(const ExperimentPlan& plan, const RunFolder* folder, const fs:
     if (folder) make_run_folder(*folder);
 }
 
+// A rough measure of a unit's length for ordering: its episodes, more with a
+// domain theory (trained, and explained at every replayed step).
+double expected_work(const VariantPlan& variant) {
+    double work = variant.episodes;
+    if (variant.uses_domain_theory()) work *= 2;
+    if (variant.domain_theory.source == DomainTheoryPlan::Source::trained)
+        work += 1e-3 * variant.domain_theory.training.examples_per_action;
+    return work;
+}
+
 // A unit another process ran, from its files. On a shared file system a file
 // another host just renamed into place can stay invisible for a while
 // (cached negative lookups), so with several processes a missing unit is
@@ -213,6 +224,11 @@ ExperimentResult run_experiment(const ExperimentPlan& plan, PluginRegistry& regi
     std::vector<std::size_t> todo;
     for (std::size_t i = 0; i < units.size(); ++i)
         if (!kept[i]) todo.push_back(i);
+    // The longest first (the scheduler hands units out in this order), so
+    // that no worker is left alone with a long one at the end.
+    std::stable_sort(todo.begin(), todo.end(), [&](std::size_t a, std::size_t b) {
+        return expected_work(*units[a].variant) > expected_work(*units[b].variant);
+    });
 
     const fs::path cache_dir = cache_root(plan, options);
     DomainTheoryCache cache(cache_dir, registry);
