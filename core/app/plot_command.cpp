@@ -3,16 +3,14 @@
 // the mean over runs with its 95% bootstrap band, drawn by gnuplot
 // (pngcairo or SVG by the file's extension).
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
-#include <unistd.h>
-
 #include <fmt/format.h>
 
 #include "command.hpp"
+#include "gnuplot.hpp"
 #include "ebnn/error.hpp"
 #include "ebnn/experiment/learning_curves.hpp"
 
@@ -29,47 +27,11 @@ struct PlotArgs {
     std::string metric = "test_success";
 };
 
-// A gnuplot string literal: single quotes, a quote doubled.
-std::string quoted(const std::string& text) {
-    std::string out = "'";
-    for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
-    return out + "'";
-}
-
-// A gnuplot string in double quotes, where \n breaks the line.
-std::string double_quoted(const std::string& text) {
-    std::string out = "\"";
-    for (char c : text) {
-        if (c == '\n') out += "\\n";
-        else if (c == '"' || c == '\\') out += std::string("\\") + c;
-        else out += c;
-    }
-    return out + "\"";
-}
-
-fs::path find_gnuplot() {
-    const char* path = std::getenv("PATH");
-    std::string dirs = path ? path : "";
-    for (std::size_t start = 0; start <= dirs.size();) {
-        const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-        const fs::path candidate = fs::path(dirs.substr(start, end - start)) / "gnuplot";
-        if (end > start && ::access(candidate.c_str(), X_OK) == 0) return candidate;
-        start = end + 1;
-    }
-    throw Error("gnuplot not found in PATH (Debian: apt-get install gnuplot-nox)");
-}
-
-std::string terminal_for(const fs::path& out) {
-    const std::string ext = out.extension().string();
-    if (ext == ".png") return "pngcairo size 1000,650 noenhanced font 'Sans,11'";
-    if (ext == ".svg") return "svg size 1000,650 noenhanced font 'Sans,11' background rgb 'white'";
-    throw Error(out.string() + ": --out must end in .png (pngcairo) or .svg");
-}
-
 std::string title_of(const std::vector<RunFolderCurves>& runs, CurveMetric metric) {
     std::string names;
     for (const auto& r : runs) names += (names.empty() ? "" : " vs ") + r.experiment;
-    std::string title = fmt::format("{}: {} (mean over runs, 95% bootstrap band)", names, experiment::info(metric).axis);
+    std::string title =
+        fmt::format("{}: {} (mean over runs, 95% bootstrap band)", names, experiment::info(metric).axis);
     if (runs.size() == 1 && !runs[0].description.empty()) {
         std::string d = runs[0].description;
         if (d.size() > 110) d = d.substr(0, 107) + "...";
@@ -87,10 +49,10 @@ std::string source_name(const std::vector<RunFolderCurves>& runs, const RunFolde
 }
 
 // The gnuplot program: one data block per curve, then the bands and lines.
-std::string gnuplot_script(const std::vector<RunFolderCurves>& runs, CurveMetric metric, const fs::path& out) {
-    std::string script = fmt::format("set terminal {}\nset output {}\n", terminal_for(out), quoted(out.string()));
-    script += fmt::format("set title {} noenhanced\nset xlabel 'episode'\nset ylabel {}\nset grid\n",
-                          double_quoted(title_of(runs, metric)), quoted(experiment::info(metric).axis));
+std::string gnuplot_script(const std::vector<RunFolderCurves>& runs, CurveMetric metric) {
+    std::string script = fmt::format("set title {} noenhanced\nset xlabel 'episode'\nset ylabel {}\nset grid\n",
+                                     gnuplot::double_quoted(title_of(runs, metric)),
+                                     gnuplot::quoted(experiment::info(metric).axis));
     script += metric == CurveMetric::steps ? "set key top right\n" : "set key bottom right\nset yrange [0:1]\n";
     script += "set style fill transparent solid 0.18 noborder\nset linetype cycle 9\n";
     std::string plots;
@@ -104,19 +66,11 @@ std::string gnuplot_script(const std::vector<RunFolderCurves>& runs, CurveMetric
             script += "EOD\n";
             const std::string label = runs.size() > 1 ? source_name(runs, run) + ": " + curve.variant : curve.variant;
             const int runs_at_start = curve.points.empty() ? 0 : curve.points.front().runs;
-            plots += fmt::format("{}$c{} using 1:3:4 with filledcurves lc {} notitle, $c{} using 1:2 with lines lw 2 lc {} "
-                                 "title {}",
-                                 plots.empty() ? "" : ", ", k, k, k, k, quoted(fmt::format("{} ({} runs)", label, runs_at_start)));
+            plots += fmt::format(
+                "{}$c{} using 1:3:4 with filledcurves lc {} notitle, $c{} using 1:2 with lines lw 2 lc {} title {}",
+                plots.empty() ? "" : ", ", k, k, k, k, gnuplot::quoted(fmt::format("{} ({} runs)", label, runs_at_start)));
         }
     return script + "plot " + plots + "\n";
-}
-
-void run_gnuplot(const fs::path& gnuplot, const std::string& script) {
-    std::FILE* pipe = ::popen((quoted(gnuplot.string()) + " 2>&1").c_str(), "w");
-    if (!pipe) throw Error("cannot start " + gnuplot.string());
-    std::fwrite(script.data(), 1, script.size(), pipe);
-    const int status = ::pclose(pipe);
-    if (status != 0) throw Error("gnuplot failed (status " + std::to_string(status) + ")");
 }
 
 const CommandRegistration registration{"plot", [](CLI::App& app, const GlobalOptions&) {
@@ -137,15 +91,7 @@ const CommandRegistration registration{"plot", [](CLI::App& app, const GlobalOpt
         for (const auto& folder : args->folders) runs.push_back(experiment::read_learning_curves(folder, metric));
         const fs::path out = args->out.empty() ? fs::path(args->folders.front()) / ("plot-" + args->metric + ".png")
                                                : fs::path(args->out);
-        terminal_for(out);  // refuse a bad extension before looking for gnuplot
-        const fs::path gnuplot = find_gnuplot();
-        // gnuplot writes a partial file beside the picture, renamed when complete.
-        const fs::path partial = out.parent_path() / ("." + out.filename().string() + ".partial" + out.extension().string());
-        run_gnuplot(gnuplot, gnuplot_script(runs, metric, partial));
-        std::error_code ec;
-        if (!fs::is_regular_file(partial) || fs::file_size(partial, ec) == 0)
-            throw Error("gnuplot wrote no picture to " + partial.string());
-        fs::rename(partial, out);
+        gnuplot::draw(gnuplot_script(runs, metric), out, 1000, 650);
         std::cout << out.string() << "\n";
         return 0;
     });

@@ -1,7 +1,10 @@
 # Statistics of the summary: bootstrap intervals, medians, the Wilcoxon
 # signed-rank test against reference values, paired comparisons, take-off
 # counts and warnings in summary.json, the printed table and summary.csv;
-# the learning curves of `ebnn plot` and the command itself.
+# the learning curves of `ebnn plot` and the command itself; `ebnn inspect-dt`.
 ebnn_add_test(NAME test_stats SOURCES statistics_test.cpp summary_test.cpp learning_curves_test.cpp)
 add_test(NAME "stats: ebnn plot" COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/plot_command_test.sh" "$<TARGET_FILE:ebnn>")
 set_tests_properties("stats: ebnn plot" PROPERTIES LABELS stats TIMEOUT 60)
+add_test(NAME "stats: ebnn inspect-dt"
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/inspect_dt_test.sh" "$<TARGET_FILE:ebnn>" "${CMAKE_BINARY_DIR}/test-plugins")
+set_tests_properties("stats: ebnn inspect-dt" PROPERTIES LABELS stats TIMEOUT 60 ENVIRONMENT "EBNN_PLUGIN_PATH=")
