@@ -122,7 +122,7 @@ TEST_CASE("mlp: vjp_batch matches finite differences and, up to rounding, the pe
                     }
                     // Matrix products sum in another order than the matrix-vector
                     // products of vjp: a few ulps of the largest component.
-                    CHECK(worst <= 64 * std::numeric_limits<double>::epsilon());
+                    CHECK(worst <= 32 * std::numeric_limits<double>::epsilon());  // measured: 7.7
                 }
 }
 
