@@ -151,17 +151,20 @@ fs::path cache_root(const ExperimentPlan& plan, const RunOptions& options) {
     return out.parent_path() / "domain-theory-cache";
 }
 
-// The cache folder before the run folder: one that cannot be made (a file
-// in the way) fails before anything of the run is written.
+// The run folder first (its errors name it), then the cache folder: one
+// that cannot be made (a file in the way) fails before anything is
+// written, and takes the run folder it just made with it.
 void make_folders(const ExperimentPlan& plan, const RunFolder* folder, const fs::path& cache) {
-    if (plan.trains_domain_theories()) {
-        std::error_code error;
-        fs::create_directories(cache, error);
-        if (error || !fs::is_directory(cache))
-            throw Error(cache.string() + ": cannot use as the domain-theory cache folder: " +
-                        (error ? error.message() : "not a directory"));
-    }
+    const bool existed = folder && fs::exists(folder->work);
     if (folder) make_run_folder(*folder);
+    if (!plan.trains_domain_theories()) return;
+    std::error_code error;
+    fs::create_directories(cache, error);
+    if (error || !fs::is_directory(cache)) {
+        if (folder && (!existed || folder->replaces)) fs::remove_all(folder->work);
+        throw Error(cache.string() + ": cannot use as the domain-theory cache folder: " +
+                    (error ? error.message() : "not a directory"));
+    }
 }
 
 // A rough measure of a unit's length for ordering: its episodes, more with a
