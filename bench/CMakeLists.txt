@@ -35,3 +35,15 @@ if(EBNN_BUILD_TESTS)
   add_test(NAME bench_slopes_smoke
     COMMAND ebnn-slopes-bench --seconds 0.001 --episodes 2 --filter simworld/mlp/)
 endif()
+
+# ebnn-nearest-search-bench: the nearest plugin's neighbour index (its source
+# compiled in: the plugin exports only its entry point); bench/nearest_search.sh
+# runs it next to scikit-learn.
+find_package(nanoflann REQUIRED)
+add_executable(ebnn-nearest-search-bench nearest_search_bench.cpp ../plugins/nearest/neighbour_index.cpp)
+target_link_libraries(ebnn-nearest-search-bench PRIVATE ebnn::api nanoflann::nanoflann CLI11::CLI11 fmt::fmt)
+set_target_properties(ebnn-nearest-search-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+if(EBNN_BUILD_TESTS)
+  add_test(NAME bench_nearest_search_smoke
+    COMMAND ebnn-nearest-search-bench --seconds 0.001 --dims 4 --sizes 100 --queries 10)
+endif()

@@ -1,7 +1,5 @@
 // Prediction and input derivatives of NearestModel (see nearest_model.hpp
-// for the formulas). Brute-force search: the memories here hold at most a
-// few thousand points, and a linear scan over contiguous columns beats a tree
-// at that size and in 46 dimensions.
+// for the formulas); the neighbours come from NeighbourIndex.
 #include "nearest_model.hpp"
 
 #include <algorithm>
@@ -17,17 +15,15 @@ namespace {
 /// Per-thread work space: const methods stay thread-safe and allocate only
 /// the first time a thread meets a larger problem.
 struct Scratch {
-    std::vector<Index> index;
-    std::vector<double> dist2, weight, dist, dot;
+    Neighbours near;
+    std::vector<double> weight, dist, dot;
     Vector diff, value, stv;
 
     void fit(Index k, Index d, Index m) {
-        if (index.size() < static_cast<std::size_t>(k)) {
-            index.resize(static_cast<std::size_t>(k));
-            dist2.resize(index.size());
-            weight.resize(index.size());
-            dist.resize(index.size());
-            dot.resize(index.size());
+        if (weight.size() < static_cast<std::size_t>(k)) {
+            weight.resize(static_cast<std::size_t>(k));
+            dist.resize(weight.size());
+            dot.resize(weight.size());
         }
         if (diff.size() != d) diff.resize(d), stv.resize(d);
         if (value.size() != m) value.resize(m);
@@ -48,6 +44,8 @@ NearestModel::NearestModel(Index input_dim, Index output_dim, Options options)
     inv_scale2_ = opt_.input_scale.array().square().inverse().matrix();
     X_.resize(d_, 0);
     Y_.resize(m_, 0);
+    index_ = std::make_unique<NeighbourIndex>(inv_scale2_);
+    index_->assign(X_, 0);
 }
 
 void NearestModel::evaluate(ConstVectorRef x, VectorRef y, const double* v, double* out) const {
@@ -60,29 +58,14 @@ void NearestModel::evaluate(ConstVectorRef x, VectorRef y, const double* v, doub
     Scratch& s = scratch;
     s.fit(K, d_, m_);
 
-    // K nearest, sorted by distance; strict comparisons keep the earlier
-    // stored point first on ties, so results never depend on the thread.
-    Index count = 0;
-    for (Index i = 0; i < n; ++i) {
-        const double dd = ((x - X_.col(i)).array().square() * inv_scale2_.array()).sum();
-        Index pos;
-        if (count < K) pos = count++;
-        else if (dd < s.dist2[static_cast<std::size_t>(K - 1)]) pos = K - 1;
-        else continue;
-        for (; pos > 0 && s.dist2[static_cast<std::size_t>(pos - 1)] > dd; --pos) {
-            s.dist2[static_cast<std::size_t>(pos)] = s.dist2[static_cast<std::size_t>(pos - 1)];
-            s.index[static_cast<std::size_t>(pos)] = s.index[static_cast<std::size_t>(pos - 1)];
-        }
-        s.dist2[static_cast<std::size_t>(pos)] = dd;
-        s.index[static_cast<std::size_t>(pos)] = i;
-    }
+    index_->search(x, K, s.near);  // sorted; ties: the earlier stored point first
 
     const bool weighted = opt_.weighting == Weighting::inverse_distance && K > 1;
     double U = 0.0;
     for (Index k = 0; k < K; ++k) {
         const auto kk = static_cast<std::size_t>(k);
         if (weighted) {
-            s.dist[kk] = std::sqrt(s.dist2[kk]);
+            s.dist[kk] = std::sqrt(s.near.dist2(k));
             const double base = s.dist[kk] + opt_.distance_epsilon;
             s.weight[kk] = opt_.distance_power == 1.0 ? 1.0 / base : std::pow(base, -opt_.distance_power);
         } else {
@@ -96,7 +79,7 @@ void NearestModel::evaluate(ConstVectorRef x, VectorRef y, const double* v, doub
     const Eigen::Map<const Vector> vv(v, v ? m_ : 0);
     for (Index k = 0; k < K; ++k) {
         const auto kk = static_cast<std::size_t>(k);
-        const Index i = s.index[kk];
+        const Index i = s.near.index(k);
         const double w = s.weight[kk];
         s.value = Y_.col(i);  // g_k = y_k + S_k (x - x_k)
         if (slopes) {
@@ -125,7 +108,7 @@ void NearestModel::evaluate(ConstVectorRef x, VectorRef y, const double* v, doub
         const double u = s.weight[kk] * U;
         // grad u_k = -p u_k / base * (x - x_k) / (scale^2 d_k)
         const double coef = (s.dot[kk] - c_bar) / U * (-p * u / (base * dk));
-        grad += coef * ((x - X_.col(s.index[kk])).array() * inv_scale2_.array()).matrix();
+        grad += coef * ((x - X_.col(s.near.index(k))).array() * inv_scale2_.array()).matrix();
     }
 }
 

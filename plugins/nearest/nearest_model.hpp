@@ -16,9 +16,11 @@
 //
 // With K = 1 (or equal weights) the second term vanishes: J = the stored
 // slope, piecewise constant. An empty memory predicts 0 with zero slope.
+#include <memory>
 #include <string>
 
 #include "ebnn/approximator.hpp"
+#include "neighbour_index.hpp"
 
 namespace ebnn::nearest {
 
@@ -32,7 +34,7 @@ struct Options {
     double distance_epsilon = 1e-6;
     Vector input_scale;  ///< input_dim entries (all 1 when not given)
     SlopeUse slope_use = SlopeUse::alpha_scaled;
-    bool report_loss = true;
+    bool report_loss = false;  ///< fit() then also reports its training losses (a pass over the memory)
 };
 
 class NearestModel final : public Approximator {
@@ -68,6 +70,7 @@ private:
     Matrix X_;           ///< d x n stored inputs
     Matrix Y_;           ///< m x n stored values
     Matrix S_;           ///< (m d) x n stored slopes, column-major m x d each; empty = all zero
+    std::unique_ptr<NeighbourIndex> index_;  ///< over the columns of X_
 };
 
 }  // namespace ebnn::nearest

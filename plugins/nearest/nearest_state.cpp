@@ -31,9 +31,14 @@ Index doubles_left(std::istream& in) {
 }  // namespace
 
 void NearestModel::commit(Matrix X, Matrix Y, Matrix S) {
+    // Replay refits with the stored inputs plus the new episode's: then the
+    // index keeps what it has and only adds the new points.
+    const Index old = X_.cols();
+    const bool extends = X.rows() == X_.rows() && X.cols() >= old && X.leftCols(old) == X_;
     X_ = std::move(X);
     Y_ = std::move(Y);
     S_ = std::move(S);
+    index_->assign(X_, extends ? old : 0);
 }
 
 FitReport NearestModel::fit(const TrainingSet& data) {
