@@ -37,11 +37,15 @@ run() {
     awk -v a="$t1" -v b="$t0" 'BEGIN { printf "%.2f", a - b }'
 }
 
-# The result files (as in tests/mpi/run_on_ranks.sh) of $work/$1/out equal those of $work/one/out.
+# The result files (as in tests/mpi/run_on_ranks.sh) of $work/$1/out equal
+# those of $work/one/out, but for wall-clock seconds and the path of each
+# run's own cache.
 same_results() {
     local file status=0
     while IFS= read -r file; do
-        cmp -s "$work/one/out/$file" "$work/$1/out/$file" || { echo "  DIFF $file"; status=1; }
+        cmp -s <(grep -v '"seconds": ' "$work/one/out/$file" | sed "s#$work/one/##g") \
+               <(grep -v '"seconds": ' "$work/$1/out/$file" | sed "s#$work/$1/##g") ||
+            { echo "  DIFF $file"; status=1; }
     done < <(cd "$work/one/out" && find . -type f ! -name '*.time.json' ! -name timings.csv ! -name status.json \
                                           ! -name provenance.json | sort)
     return $status

@@ -24,7 +24,7 @@ cat >exp.json <<'JSON'
                     "test_examples_per_action": 60, "cache_dir": "cache"},
   "q_function": {"plugin": "nearest", "params": {"neighbors": 3}},
   "arbitration": {"policy": "lob*", "delta_max": 0.05},
-  "learner": {"episodes": 6, "slope_clip": 1000},
+  "learner": {"episodes": 4, "slope_clip": 1000},
   "evaluation": {"test_starts": 4},
   "seeds": [1, 2, 3],
   "threads": 2,
