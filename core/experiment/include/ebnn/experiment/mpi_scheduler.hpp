@@ -29,6 +29,8 @@ int launched_processes(std::string* launcher_variable = nullptr);
 
 /// The ranks of this MPI job, `threads` threads each (< 1: 1). Throws Error
 /// in a build without MPI, naming the launcher variable when one is set.
+/// Only the thread that made it may call its run() and barrier() (the one
+/// thread that calls MPI; the worker threads never do).
 std::unique_ptr<UnitScheduler> make_mpi_scheduler(int threads);
 
 /// "rank R of N: " while MPI runs in a job of N > 1 processes, else "".
