@@ -1,6 +1,5 @@
 #include "gnuplot.hpp"
 
-#include <cstdio>
 #include <cstdlib>
 
 #include <unistd.h>
@@ -8,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "ebnn/error.hpp"
+#include "ebnn/files.hpp"
 
 namespace ebnn::app::gnuplot {
 
@@ -27,11 +27,20 @@ fs::path find_gnuplot() {
     throw Error("gnuplot not found in PATH (Debian: apt-get install gnuplot-nox)");
 }
 
-void run(const fs::path& gnuplot, const std::string& script) {
-    std::FILE* pipe = ::popen((quoted(gnuplot.string()) + " 2>&1").c_str(), "w");
-    if (!pipe) throw Error("cannot start " + gnuplot.string());
-    std::fwrite(script.data(), 1, script.size(), pipe);
-    const int status = ::pclose(pipe);
+// A word for /bin/sh: in single quotes, a quote as '\''.
+std::string shell_quoted(const std::string& text) {
+    std::string out = "'";
+    for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+}
+
+// From a script file, not a pipe: gnuplot stops reading at an error, and
+// writing the rest into a closed pipe would end ebnn with SIGPIPE.
+void run(const fs::path& gnuplot, const std::string& script, const fs::path& script_file) {
+    write_file_atomically(script_file, script);
+    const int status = std::system((shell_quoted(gnuplot.string()) + " " + shell_quoted(script_file.string())).c_str());
+    std::error_code ec;
+    fs::remove(script_file, ec);
     if (status != 0) throw Error("gnuplot failed (status " + std::to_string(status) + ")");
 }
 
@@ -66,11 +75,19 @@ void draw(const std::string& script, const fs::path& out, int width, int height)
     const std::string terminal = terminal_for(out, width, height);  // a bad extension before gnuplot
     const fs::path gnuplot = find_gnuplot();
     // gnuplot writes a partial file beside the picture, renamed when complete.
-    const fs::path partial = out.parent_path() / ("." + out.filename().string() + ".partial" + out.extension().string());
-    run(gnuplot, terminal + "set output " + quoted(partial.string()) + "\n" + script);
+    // (fmt, not string concatenation: GCC 12 warns falsely there, bug 105329.)
+    const std::string name = out.filename().string();
+    const fs::path partial = out.parent_path() / fmt::format(".{}.partial{}", name, out.extension().string());
+    const fs::path script_file = out.parent_path() / fmt::format(".{}.partial.gp", name);
     std::error_code ec;
-    if (!fs::is_regular_file(partial) || fs::file_size(partial, ec) == 0)
-        throw Error("gnuplot wrote no picture to " + partial.string());
+    try {
+        run(gnuplot, terminal + "set output " + quoted(partial.string()) + "\n" + script, script_file);
+        if (!fs::is_regular_file(partial) || fs::file_size(partial, ec) == 0)
+            throw Error("gnuplot wrote no picture to " + partial.string());
+    } catch (...) {
+        fs::remove(partial, ec);
+        throw;
+    }
     fs::rename(partial, out);
 }
 
