@@ -24,7 +24,9 @@
 
 namespace ebnn {
 
-inline constexpr std::uint32_t kPluginApiVersion = 2;
+// Raised whenever a plugin-facing class changes its layout or vtable (3: the
+// model interface gained vjp_batch and vjp_batch_exact).
+inline constexpr std::uint32_t kPluginApiVersion = 3;
 
 enum class PluginKind : std::uint32_t { approximator = 1, environment = 2 };
 
