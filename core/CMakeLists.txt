@@ -67,7 +67,7 @@ endif()
 
 ebnn_add_library(ebl PUBLIC ebnn::api PRIVATE fmt::fmt)
 ebnn_add_library(rl PUBLIC ebnn::ebl PRIVATE fmt::fmt)
-ebnn_add_library(experiment PUBLIC ebnn::rl ebnn::host PRIVATE fmt::fmt)
+ebnn_add_library(experiment PUBLIC ebnn::rl ebnn::host PRIVATE fmt::fmt Boost::headers)
 # MPI ranks as workers of `ebnn run` (cmake/EbnnMpi.cmake, docs/cluster.md).
 ebnn_use_mpi(ebnn_experiment experiment/src/mpi_scheduler.cpp experiment/src/mpi_runtime.cpp)
 ebnn_add_library(testing PUBLIC ebnn::host PRIVATE fmt::fmt)
