@@ -2,7 +2,12 @@
 # signed-rank test against reference values, paired comparisons, take-off
 # counts and warnings in summary.json, the printed table and summary.csv;
 # the learning curves of `ebnn plot` and the command itself; `ebnn inspect-dt`.
-ebnn_add_test(NAME test_stats SOURCES statistics_test.cpp summary_test.cpp learning_curves_test.cpp)
+ebnn_add_test(NAME test_stats SOURCES statistics_test.cpp summary_test.cpp summary_config_test.cpp
+  learning_curves_test.cpp)
+target_include_directories(test_stats PRIVATE "${PROJECT_SOURCE_DIR}/tests/rl")
+if(TARGET ebnn_test_plugins)
+  add_dependencies(test_stats ebnn_test_plugins)
+endif()
 add_test(NAME "stats: ebnn plot" COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/plot_command_test.sh" "$<TARGET_FILE:ebnn>")
 set_tests_properties("stats: ebnn plot" PROPERTIES LABELS stats TIMEOUT 60)
 add_test(NAME "stats: ebnn inspect-dt"
