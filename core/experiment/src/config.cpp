@@ -61,6 +61,7 @@ ExperimentPlan make_plan(const json& document, const std::string& label, const f
     for_each_variant(plan, merged, [&](VariantPlan& v, stages::MergedVariant& m) {
         stages::resolve_domain_theory(v, m, plan, base_dir, registry);
     });
+    plan.summary = read_summary_settings(merged.base, plan.variants, label);
     stages::check_cache_dir(plan);
     for (const auto& v : plan.variants) stages::build_plugin_objects(plan, v, registry);
     plan.resolved = stages::resolved_record(merged);

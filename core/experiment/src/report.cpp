@@ -9,6 +9,7 @@
 #include "ebnn/plugin.hpp"
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
+#include "ebnn/experiment/summary.hpp"
 #include "ebnn/version.hpp"
 
 namespace ebnn::experiment {
@@ -98,6 +99,7 @@ void write_results(const fs::path& out_dir, const ExperimentResult& result) {
     if (std::any_of(result.runs.begin(), result.runs.end(), [](const RunResult& r) { return !r.conditions.empty(); }))
         write_file_atomically(out_dir / "conditions.csv", conditions_csv(result.runs));
     write_file_atomically(out_dir / "summary.json", result.summary.dump(2) + "\n");
+    write_file_atomically(out_dir / "summary.csv", summary_csv(result.summary));
 }
 
 }  // namespace ebnn::experiment

@@ -5,6 +5,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <utility>
 #include <thread>
 
 #include <fmt/format.h>
@@ -167,14 +168,15 @@ void make_folders(const ExperimentPlan& plan, const RunFolder* folder, const fs:
     }
 }
 
-// A rough measure of a unit's length for ordering: its episodes, more with a
-// domain theory (trained, and explained at every replayed step).
-double expected_work(const VariantPlan& variant) {
-    double work = variant.episodes;
-    if (variant.uses_domain_theory()) work *= 2;
-    if (variant.domain_theory.source == DomainTheoryPlan::Source::trained)
-        work += 1e-3 * variant.domain_theory.training.examples_per_action;
-    return work;
+// A cheap estimate of a unit's length, for ordering: a trained domain theory
+// dominates (Fig. 15's 8192 examples per action take ten times a unit
+// without), then the episodes.
+std::pair<long long, int> expected_work(const VariantPlan& variant) {
+    const auto& dt = variant.domain_theory;
+    const long long examples = dt.source == DomainTheoryPlan::Source::trained
+                                   ? dt.training.examples_per_action + dt.training.test_examples_per_action
+                                   : 0;
+    return {examples, variant.episodes};
 }
 
 // A unit another process ran, from its files. On a shared file system a file

@@ -16,6 +16,7 @@
 
 #include "ebnn/arbitration.hpp"
 #include "ebnn/experiment/domain_theory_store.hpp"
+#include "ebnn/experiment/summary_settings.hpp"
 #include "ebnn/rl/learner.hpp"
 
 namespace ebnn::experiment {
@@ -92,6 +93,8 @@ struct ExperimentPlan {
     /// domain_theory.cache_dir of the base block; empty: next to the run folder.
     std::filesystem::path cache_dir;
     std::vector<VariantPlan> variants;
+    /// How the summary judges runs and compares variants (the base's "summary" block).
+    SummarySettings summary;
     /// The config as written to config.resolved.json: every default filled
     /// in and the resolved variants. A record only: nothing reads settings from it.
     nlohmann::json resolved;
