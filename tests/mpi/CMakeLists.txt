@@ -32,7 +32,8 @@ foreach(name
     "the units handed out are rank 0's list; several workers per rank share them"
     "a unit that fails ends the run on every rank: its rank reports the error, the others its exit code"
     "ranks that ask for one domain theory at once train it once and share it"
-    "a published domain theory is read while a writer holds its folder's lock")
+    "a published domain theory is read while a writer holds its folder's lock"
+    "an MPI launcher is recognised by the variables it sets")
   add_test(NAME "test_mpi: ${name}" COMMAND ${EBNN_MPIEXEC} 2 $<TARGET_FILE:test_mpi> "${name}")
   set_tests_properties("test_mpi: ${name}" PROPERTIES TIMEOUT 300
     ENVIRONMENT "${EBNN_MPIEXEC_ENVIRONMENT};LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")

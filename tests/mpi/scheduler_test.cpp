@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -105,4 +106,28 @@ TEST_CASE("a unit that fails ends the run on every rank: its rank reports the er
     std::vector<int> ran(4, 0);
     scheduler->run({0, 1, 2, 3}, [&](std::size_t unit) { ++ran[unit]; });
     for (int count : test::sum_over_ranks(ran)) CHECK(count == 1);
+}
+
+TEST_CASE("an MPI launcher is recognised by the variables it sets") {
+    const auto scheduler = test::mpi_scheduler();
+    std::string variable;
+    CHECK(experiment::launched_processes(&variable) == scheduler->processes());
+    CHECK(variable == "OMPI_COMM_WORLD_SIZE");
+    // Another launcher's variables, then none; Open MPI's put back after.
+    const std::string ompi = std::getenv("OMPI_COMM_WORLD_SIZE");
+    ::unsetenv("OMPI_COMM_WORLD_SIZE");
+    ::setenv("PMI_SIZE", "3", 1);
+    CHECK(experiment::launched_processes(&variable) == 3);
+    CHECK(variable == "PMI_SIZE");
+    ::unsetenv("PMI_SIZE");
+    ::setenv("PMIX_RANK", "0", 1);
+    ::setenv("SLURM_NTASKS", "5", 1);
+    CHECK(experiment::launched_processes() == 5);
+    ::unsetenv("PMIX_RANK");
+    CHECK(experiment::launched_processes() == 0);  // a batch script, not a task of srun
+    ::unsetenv("SLURM_NTASKS");
+    ::setenv("OMPI_COMM_WORLD_SIZE", "not a number", 1);
+    CHECK(experiment::launched_processes() == 0);
+    ::setenv("OMPI_COMM_WORLD_SIZE", ompi.c_str(), 1);
+    CHECK(experiment::built_with_mpi());
 }
