@@ -63,7 +63,7 @@ if want xavier; then
 fi
 if want tables; then
     "$here/summarize.sh" "$runs" "$results"
-    (( plots )) && { "$here/plot.sh" "$results" "[$mode]" || true; }
+    (( plots )) && { "$here/plot.sh" "$results" "[$mode]" --runs "$runs" --ebnn "$ebnn" || true; }
     {
         echo "mode: $mode"
         echo "command: $invocation"

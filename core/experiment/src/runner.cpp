@@ -224,6 +224,9 @@ ExperimentResult run_experiment(const ExperimentPlan& plan, PluginRegistry& regi
     // Decided by every process from the same files, before any is written.
     RunFolder folder;
     if (write) folder = plan_run_folder(options.out_dir, options.existing, config, units);
+    // Every process has decided before the leader makes the folder (else a
+    // slow rank would find it and refuse it as an existing run folder).
+    scheduler.barrier();
     std::vector<bool> kept(units.size(), false);
     for (auto i : folder.kept) kept[i] = true;
     std::vector<std::size_t> todo;
