@@ -16,7 +16,7 @@ TEST_CASE("LOB* follows paper Eq. 1 on hand-computed cases") {
     CHECK_THROWS_AS(ebnn::LobStar(-1.0), ebnn::ConfigError);
 }
 
-TEST_CASE("static alpha ignores the error; induction is always zero") {
+TEST_CASE("static alpha ignores the error, induction is always zero") {
     const ebnn::StaticAlpha fixed(0.3);
     CHECK(fixed.alpha(0.0) == Approx(0.3));
     CHECK(fixed.alpha(100.0) == Approx(0.3));

@@ -123,7 +123,7 @@ TEST_CASE("the first rule that succeeds wins, as without tabling") {
     CHECK(analyze(*proof).body == std::vector<std::string>{"has_handle", "open_vessel"});
 }
 
-TEST_CASE("a chain as deep as the limit proves; one rule deeper is refused, however it is written") {
+TEST_CASE("a chain as deep as the limit proves, one rule deeper is refused, however it is written") {
     const auto t = theory(chain(kMaxRuleDepth));
     const Facts f = example1();
     Prover prover(t, f);

@@ -42,7 +42,7 @@ experiment::ConfigOverrides sweeps(std::vector<std::string> s) {
 
 }  // namespace
 
-TEST_CASE("--set takes dotted paths and JSON pointers; values are JSON, else strings") {
+TEST_CASE("ebnn run --set takes dotted paths and JSON pointers, values are JSON, else strings") {
     CHECK(experiment::override_pointer("learner.exploration.epsilon", "--set").to_string() ==
           "/learner/exploration/epsilon");
     CHECK(experiment::override_pointer("/variants/1/name", "--set").to_string() == "/variants/1/name");
@@ -57,7 +57,7 @@ TEST_CASE("--set takes dotted paths and JSON pointers; values are JSON, else str
     CHECK(d["evaluation"]["test_starts"] == 5);  // a missing block is made
 }
 
-TEST_CASE("--set errors name the option and the path") {
+TEST_CASE("ebnn run --set errors name the option and the path") {
     auto refused = [](const std::string& text) {
         try {
             with(sets({text}));
@@ -94,7 +94,7 @@ TEST_CASE("a value --set gives is validated by the schema like the file, and the
     CHECK(plan.resolved["learner"]["episodes"] == 3);  // the record says what ran
 }
 
-TEST_CASE("--episodes sets the base and every variant that sets its own; --seeds replaces the seeds") {
+TEST_CASE("ebnn run --episodes sets the base and every variant that sets its own, and --seeds replaces the seeds") {
     json config = toy_config();
     config["variants"][1]["learner"] = {{"episodes", 9}};
     experiment::ConfigOverrides o;
@@ -108,7 +108,7 @@ TEST_CASE("--episodes sets the base and every variant that sets its own; --seeds
     CHECK(o.label("exp.json") == "exp.json (with --episodes 2, --seeds)");
 }
 
-TEST_CASE("--sweep makes one variant per value with a derived name; two sweeps form a grid") {
+TEST_CASE("ebnn run --sweep makes one variant per value with a derived name, two sweeps form a grid") {
     const json one = with(sweeps({"learner.max_steps=4,8"}));
     REQUIRE(one["variants"].size() == 4);
     CHECK(one["variants"][0]["name"] == "ebnn learner.max_steps=4");
@@ -130,7 +130,7 @@ TEST_CASE("--sweep makes one variant per value with a derived name; two sweeps f
     CHECK(from_base["variants"][1]["name"] == "exp learner.episodes=2");
 }
 
-TEST_CASE("a swept config runs every variant with its value; bad sweeps are refused naming --sweep") {
+TEST_CASE("a swept config runs every variant with its value, bad sweeps are refused naming --sweep") {
     test::TempDir dir;
     const auto file = test::write_json(dir / "exp.json", toy_config());
     PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});

@@ -112,7 +112,7 @@ TEST_CASE("an existing run folder is refused without --resume or --overwrite, an
     CHECK_NOTHROW(toy.run(toy.dir / "empty"));
 }
 
-TEST_CASE("status.json says complete with every unit; provenance.json records the invocation") {
+TEST_CASE("status.json says complete with every unit, provenance.json records the invocation") {
     Toy toy;
     experiment::RunOptions options;
     options.command_line = {"ebnn", "run", "exp.json"};
@@ -144,7 +144,7 @@ TEST_CASE("the build commit and its dirty flag come from the version baked in at
     CHECK(experiment::build_commit("0.1.0").commit.empty());
 }
 
-TEST_CASE("--resume keeps finished units (not recomputed) and ends with the same result files") {
+TEST_CASE("ebnn run --resume keeps finished units (not recomputed) and ends with the same result files") {
     Toy toy;
     toy.run(toy.dir / "whole");
     toy.run(toy.dir / "cut");
@@ -171,7 +171,7 @@ TEST_CASE("--resume keeps finished units (not recomputed) and ends with the same
     CHECK(json::parse(read(toy.dir / "cut" / "provenance.json"))["invocations"].size() == 2);
 }
 
-TEST_CASE("--resume refuses a run of another config, naming what differs") {
+TEST_CASE("ebnn run --resume refuses a run of another config, naming what differs") {
     Toy toy;
     toy.run(toy.dir / "out");
     Toy other(toy_config(2));
@@ -187,7 +187,7 @@ TEST_CASE("--resume refuses a run of another config, naming what differs") {
     CHECK_THROWS_WITH(toy.run(toy.dir / "notes", experiment::ExistingRun::resume), Contains("no config.resolved.json"));
 }
 
-TEST_CASE("--overwrite replaces the old run whole, and only when the new one is complete") {
+TEST_CASE("ebnn run --overwrite replaces the old run whole, and only when the new one is complete") {
     Toy toy;
     toy.run(toy.dir / "out");
     json fewer = toy_config();

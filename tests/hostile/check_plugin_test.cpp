@@ -80,7 +80,7 @@ TEST_CASE("check-plugin: inside the ebnn program, an allocating vjp fails the al
     CHECK_THAT(fine.out, Contains("PASS  no allocation in const methods") && !Contains("not measured"));
 }
 
-TEST_CASE("check-plugin: --check runs the named checks alone; an unknown name is one error listing the valid ones") {
+TEST_CASE("check-plugin: --check runs the named checks alone, an unknown name is one error listing the valid ones") {
     ScratchDir dir("check-only");
     const auto one = check_plugin(dir, {"sdk-faulty-env", "--params", R"({"defect": "ignores_cap"})",
                                         "--check", "step cap"});

@@ -154,7 +154,7 @@ TEST_CASE("command-line errors exit 2 with 'ebnn: error:' and a hint to --help",
     CHECK(after.exit_code == 0);
 }
 
-TEST_CASE("the help documents the exit codes; --help and --version exit 0", "[cli]") {
+TEST_CASE("the help documents the exit codes, --help and --version exit 0", "[cli]") {
     ScratchDir dir("help");
     for (const std::vector<std::string>& args :
          {std::vector<std::string>{"--help"}, std::vector<std::string>{"run", "--help"}}) {

@@ -103,7 +103,7 @@ TEST_CASE("a model file naming its plugin by a path is refused: no library it na
     refused(u, {"manifest.json", "/approximator/plugin"});
 }
 
-TEST_CASE("manifest model names that leave the folder are refused; the file outside is never used",
+TEST_CASE("manifest model names that leave the folder are refused, the file outside is never used",
           "[hostile][model-files]") {
     SavedTheory t("manifest-outside");
     // A valid model file outside the folder, which an unchecked loader reads and uses.
@@ -138,7 +138,7 @@ TEST_CASE("manifest fields of the wrong type are errors naming the manifest and 
     }
 }
 
-TEST_CASE("temporary files a killed cache write left are deleted by the next run; the cache records versions",
+TEST_CASE("temporary files a killed cache write left are deleted by the next run, the cache records versions",
           "[hostile][model-files]") {
     ScratchDir dir("cache-leftovers");
     auto config = small_config();

@@ -89,7 +89,7 @@ TEST_CASE("kill -9 during a run, then --resume: finished units are kept and the 
     CHECK(json::parse(read_file(dir / "cut" / "status.json"))["state"] == "complete");
 }
 
-TEST_CASE("--overwrite replaces a run folder; a bad --set names --set and the path and writes nothing",
+TEST_CASE("ebnn run --overwrite replaces a run folder, a bad --set names --set and the path and writes nothing",
           "[run-folder]") {
     ScratchDir dir("overwrite-set");
     write_file(dir / "exp.json", four_units());
@@ -108,7 +108,7 @@ TEST_CASE("--overwrite replaces a run folder; a bad --set names --set and the pa
     CHECK(exclusive.exit_code == 2);
 }
 
-TEST_CASE("progress goes to stderr (a line per unit, domain theories announced), results to stdout; -q and -v",
+TEST_CASE("progress goes to stderr (a line per unit, domain theories announced), results to stdout, -q and -v",
           "[run-folder]") {
     ScratchDir dir("progress");
     write_file(dir / "exp.json", four_units());
@@ -130,7 +130,7 @@ TEST_CASE("progress goes to stderr (a line per unit, domain theories announced),
     CHECK_THAT(verbose.out, !Contains("episode "));
 }
 
-TEST_CASE("--sweep and --episodes on the command line run what config.resolved.json records", "[run-folder]") {
+TEST_CASE("ebnn run --sweep and --episodes on the command line run what config.resolved.json records", "[run-folder]") {
     ScratchDir dir("sweep");
     write_file(dir / "exp.json", four_units());
     const auto swept = run(ebnn_program(),

@@ -126,7 +126,7 @@ TEST_CASE("mlp: vjp_batch matches finite differences and, up to rounding, the pe
                 }
 }
 
-TEST_CASE("mlp: vjp_batch checks its shapes; vjp_many names them") {
+TEST_CASE("mlp: vjp_batch checks its shapes, vjp_many names them") {
     auto model = make(3, 2, {{"hidden", {4}}});
     Matrix X(3, 5), V(2, 5), Out(3, 5);
     X.setZero();

@@ -45,7 +45,7 @@ TEST_CASE("every unit runs once, and every rank, rank 0 included, runs units at 
     scheduler->barrier();
 }
 
-TEST_CASE("the units handed out are rank 0's list; several workers per rank share them") {
+TEST_CASE("the units handed out are rank 0's list, several workers per rank share them") {
     auto scheduler = test::mpi_scheduler(3);
     const std::vector<std::size_t> units = test::world_rank() == 0 ? std::vector<std::size_t>{0, 1, 2, 3, 4, 5, 6}
                                                                    : std::vector<std::size_t>{};

@@ -52,7 +52,7 @@ TEST_CASE("Eq. 4 on a truncated 3-step episode bootstraps from max_a Q(s_T, a)")
     CHECK(y[0] == Approx(5.4324));
 }
 
-TEST_CASE("Eq. 4 with lambda = 0 is one-step Q-learning (Eq. 3); lambda = 1 is the discounted return") {
+TEST_CASE("Eq. 4 with lambda = 0 is one-step Q-learning (Eq. 3), lambda = 1 is the discounted return") {
     const Vector one_step = rl::td_targets(three_steps(true, 100.0), q_values(), {0.9, 0.0});
     CHECK(one_step[1] == Approx(0.9 * 3.0));
     CHECK(one_step[0] == Approx(0.9 * 5.0));

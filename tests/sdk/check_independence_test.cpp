@@ -78,7 +78,7 @@ TEST_CASE("an environment check run alone gives the verdict of the full run", "[
         ebnn::environment_check_names(), &ebnn::check_environment_plugin);
 }
 
-TEST_CASE("a selection runs its checks in the table's order; an unknown name is one error", "[sdk][independence]") {
+TEST_CASE("a selection runs its checks in the table's order, an unknown name is one error", "[sdk][independence]") {
     using Catch::Matchers::Contains;
     ebnn::PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
     ebnn::ConformanceOptions options;

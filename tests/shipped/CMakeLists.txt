@@ -20,3 +20,7 @@ set_tests_properties("cli: unknown subcommand fails" PROPERTIES WILL_FAIL TRUE)
 # Each shipped plugin links libebnn_api and no other ebnn library.
 add_test(NAME "shipped plugins need only the api library"
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/plugins_need_only_api.sh" "${EBNN_PLUGIN_OUTPUT_DIR}")
+
+# Catch2 test names CTest can run (no ';', no leading '-').
+add_test(NAME "tests: every Catch2 test name can be run by CTest"
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test_names_run.sh" "${PROJECT_SOURCE_DIR}")
