@@ -16,7 +16,8 @@ function(ebnn_add_test)
     EBNN_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test-plugins"
     EBNN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     EBNN_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  catch_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}: "
+  # --warn NoTests: a name that matches no test case fails instead of passing empty.
+  catch_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}: " EXTRA_ARGS --warn NoTests
     PROPERTIES ENVIRONMENT "EBNN_PLUGIN_PATH=;EBNN_SCHEMA_DIR=${PROJECT_SOURCE_DIR}/schemas")
 endfunction()
 

@@ -29,12 +29,14 @@ endforeach()
 # allocations to the end of the process: lsan.supp (ASan builds).
 foreach(name
     "every unit runs once, and every rank, rank 0 included, runs units at the same time"
-    "the units handed out are rank 0's list; several workers per rank share them"
+    "the units handed out are rank 0's list, several workers per rank share them"
     "a unit that fails ends the run on every rank: its rank reports the error, the others its exit code"
     "ranks that ask for one domain theory at once train it once and share it"
     "a published domain theory is read while a writer holds its folder's lock"
     "an MPI launcher is recognised by the variables it sets")
-  add_test(NAME "test_mpi: ${name}" COMMAND ${EBNN_MPIEXEC} 2 $<TARGET_FILE:test_mpi> "${name}")
+  # Catch2 reads ',' in a test spec as "or": escaped, the spec is the whole name.
+  string(REPLACE "," "\\," spec "${name}")
+  add_test(NAME "test_mpi: ${name}" COMMAND ${EBNN_MPIEXEC} 2 $<TARGET_FILE:test_mpi> --warn NoTests "${spec}")
   set_tests_properties("test_mpi: ${name}" PROPERTIES TIMEOUT 300
     ENVIRONMENT "${EBNN_MPIEXEC_ENVIRONMENT};LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endforeach()
