@@ -33,6 +33,7 @@ struct RunArgs {
     bool check = false;
     bool resume = false;
     bool overwrite = false;
+    bool save_q = false;
 };
 
 // Test hook (tests/experiment): the process kills itself with SIGKILL after
@@ -72,6 +73,9 @@ void add_options(CLI::App* cmd, RunArgs& args) {
                     "Run every variant once per value: PATH=V1,V2,... (PATH in a variant's blocks); several "
                     "--sweep form a grid")
         ->type_name("PATH=V1,V2");
+    cmd->add_flag("--save-q", args.save_q,
+                  "Save each run's final Q in the run folder (runs/<variant>-seed<seed>.q/), for `ebnn evaluate` "
+                  "and `ebnn trajectory`");
     auto* quiet = cmd->add_flag("--quiet,-q", args.quiet, "No progress; only the summary");
     cmd->add_flag("--verbose,-v", args.verbose, "Also one progress line per episode")->excludes(quiet);
     cmd->add_flag("--check", args.check, "Only validate the config (and its plugins) and print it resolved");
@@ -94,6 +98,7 @@ int run(const RunArgs& args, const GlobalOptions& global) {
     options.existing = args.resume      ? experiment::ExistingRun::resume
                        : args.overwrite ? experiment::ExistingRun::overwrite
                                         : experiment::ExistingRun::refuse;
+    options.save_q = args.save_q;
     options.command_line = command_line();
     const int threads = options.threads > 0 ? options.threads : plan.threads;
     auto launched = launched_scheduler(threads);

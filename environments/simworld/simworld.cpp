@@ -72,7 +72,19 @@ Vector SimWorld::reset(std::uint64_t seed) {
     return observe(pose_);
 }
 
-Info SimWorld::reset_info() const { return pose_info(); }
+Info SimWorld::reset_info() const {
+    const auto& p = params_;
+    Info info = pose_info();
+    const auto circle = [](Vec2 c, double r, const char* kind) {
+        return Info{{"center", {c.x, c.y}}, {"radius", r}, {"kind", kind}};
+    };
+    info["map"] = {{"bounds", {0.0, 0.0, p.arena_size, p.arena_size}},
+                   {"robot_radius", p.robot_radius},
+                   {"circles", {circle(p.goal_center, p.goal_radius, "goal"),
+                                circle(p.obstacle_center, p.obstacle_radius, "obstacle")}},
+                   {"boxes", Info::array()}};
+    return info;
+}
 
 StepResult SimWorld::step(int action) {
     if (done_) throw Error("simworld: step() called on a finished episode; call reset() first");

@@ -87,7 +87,23 @@ Info XavierWorld::info() const {
                 {"avoided", last_avoided_}};
 }
 
-Info XavierWorld::reset_info() const { return info(); }
+Info XavierWorld::reset_info() const {
+    const auto& p = params_;
+    Info out = info();
+    Info circles = Info::array(), boxes = Info::array();
+    for (const auto& c : p.circles)
+        circles.push_back({{"center", {c.center.x, c.center.y}}, {"radius", c.radius}, {"kind", "obstacle"}});
+    for (const auto& b : p.boxes)
+        boxes.push_back({{"min", {b.min.x, b.min.y}}, {"max", {b.max.x, b.max.y}}, {"kind", "obstacle"}});
+    // The goal: within goal_distance of the marker (and facing it).
+    circles.push_back({{"center", {marker_.x, marker_.y}}, {"radius", p.goal_distance}, {"kind", "goal"}});
+    circles.push_back({{"center", {marker_.x, marker_.y}}, {"radius", p.marker_radius}, {"kind", "marker"}});
+    out["map"] = {{"bounds", {0.0, 0.0, p.width, p.height}},
+                  {"robot_radius", p.robot_radius},
+                  {"circles", circles},
+                  {"boxes", boxes}};
+    return out;
+}
 
 bool XavierWorld::path_blocked(double heading) const {
     const double c = std::cos(heading), s = std::sin(heading);

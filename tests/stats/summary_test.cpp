@@ -45,6 +45,7 @@ ExperimentPlan plan_of(std::vector<VariantPlan> variants, json summary_block = j
     plan.label = "exp.json";
     plan.variants = std::move(variants);
     plan.resolved = {{"summary", summary_block}};
+    plan.summary = read_summary_settings(plan.resolved, {}, plan.label);  // as the config reader fills it in
     return plan;
 }
 

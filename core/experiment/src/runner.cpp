@@ -14,6 +14,7 @@
 #include "ebnn/error.hpp"
 #include "ebnn/experiment/domain_theory_store.hpp"
 #include "ebnn/experiment/run_folder.hpp"
+#include "ebnn/experiment/saved_q.hpp"
 #include "ebnn/experiment/thread_scheduler.hpp"
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
@@ -77,12 +78,16 @@ std::shared_ptr<const rl::ActionModels> action_models(const ExperimentPlan& plan
     return stored.models;
 }
 
+}  // namespace
+
 std::vector<std::uint64_t> test_starts(int count, std::uint64_t seed) {
     std::vector<std::uint64_t> starts;
     Rng rng(derive_seed(seed, "test_starts"));
     for (int i = 0; i < count; ++i) starts.push_back(rng.next());
     return starts;
 }
+
+namespace {
 
 void build_run(BuiltRun& run, const ExperimentPlan& plan, const VariantPlan& variant, std::uint64_t seed,
                PluginRegistry& registry, DomainTheoryCache& cache, RunResult& result, const MessageSink& message) {
@@ -199,7 +204,7 @@ RunResult read_finished_unit(const fs::path& dir, const Unit& unit, int processe
 RunResult run_single(const ExperimentPlan& plan, const VariantPlan& variant, std::uint64_t seed,
                      PluginRegistry& registry, DomainTheoryCache& cache,
                      const std::function<void(const RunResult&, const EpisodeRecord&)>& on_episode,
-                     const MessageSink& on_message) {
+                     const MessageSink& on_message, const TrainedQSink& on_trained) {
     const auto t_run = Clock::now();
     RunResult result;
     result.variant = variant.name;
@@ -207,6 +212,7 @@ RunResult run_single(const ExperimentPlan& plan, const VariantPlan& variant, std
     BuiltRun run;
     build_run(run, plan, variant, seed, registry, cache, result, on_message);
     train(run, variant, seed, result, on_episode);
+    if (on_trained) on_trained(run.learner->q());
     test_conditions(run, variant, registry, result);
     result.seconds = seconds_since(t_run);
     return result;
@@ -226,6 +232,8 @@ ExperimentResult run_experiment(const ExperimentPlan& plan, PluginRegistry& regi
     if (write) folder = plan_run_folder(options.out_dir, options.existing, config, units);
     // Every process has decided before the leader makes the folder (else a
     // slow rank would find it and refuse it as an existing run folder).
+    if (options.save_q)  // a kept unit without its Q runs again
+        std::erase_if(folder.kept, [&](std::size_t i) { return !has_saved_q(saved_q_dir(folder.out, units[i].id())); });
     scheduler.barrier();
     std::vector<bool> kept(units.size(), false);
     for (auto i : folder.kept) kept[i] = true;
@@ -272,7 +280,11 @@ ExperimentResult run_experiment(const ExperimentPlan& plan, PluginRegistry& regi
                     std::lock_guard lock(mutex);
                     options.progress(r, rec, unit.variant->episodes);
                 },
-                message);
+                message,
+                write && options.save_q ? TrainedQSink([&](const rl::QFunction& q) {
+                    save_q(saved_q_dir(folder.work, unit.id()), plan, *unit.variant, unit.seed, q);
+                })
+                                        : TrainedQSink());
             if (write) write_unit(folder.work, unit, result);
             std::lock_guard lock(mutex);
             ++done;

@@ -318,7 +318,7 @@ std::string warnings_text(const json& summary) {
 
 json make_summary(const ExperimentPlan& plan, const std::vector<RunResult>& runs, double total_seconds,
                   int threads) {
-    const SummarySettings settings = read_summary_settings(plan.resolved, {}, plan.label);
+    const SummarySettings& settings = plan.summary;
     json variants = json::array();
     for (const auto& v : plan.variants) variants.push_back(variant_summary(v, runs, settings.take_off_threshold));
     const std::string baseline = baseline_variant(settings, plan.variants);

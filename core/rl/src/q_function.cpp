@@ -53,6 +53,11 @@ bool QFunction::supports_slopes() const {
     return true;
 }
 
+std::shared_ptr<const Approximator> QFunction::approximator(int action) const {
+    if (trainable_.empty()) return nullptr;
+    return trainable_.at(static_cast<std::size_t>(action));
+}
+
 void QFunction::values(ConstMatrixRef S, MatrixRef Q) const {
     if (S.rows() != obs_dim_ || Q.rows() != action_count() || Q.cols() != S.cols())
         throw DimensionError("QFunction::values: shapes do not fit");

@@ -28,7 +28,14 @@ public:
     virtual int action_count() const = 0;
     /// Start an episode. The same seed gives the same start.
     virtual Vector reset(std::uint64_t seed) = 0;
-    /// Info about the state reset() produced (e.g. the start pose).
+    /// Info about the state reset() produced (e.g. the start pose). Tools
+    /// (`ebnn trajectory`) read two optional keys by convention:
+    ///   "pose": [x, y, heading_rad], here and in every step's info: where the robot is;
+    ///   "map": {"bounds": [x_min, y_min, x_max, y_max], "robot_radius": r,
+    ///           "circles": [{"center": [x, y], "radius": r, "kind": k}],
+    ///           "boxes": [{"min": [x, y], "max": [x, y], "kind": k}]},
+    ///     k one of "obstacle", "goal", "marker": the world to draw the path in.
+    /// A step's info may say how the episode ended ("event": "goal", "collision", ...).
     virtual Info reset_info() const { return Info::object(); }
     virtual StepResult step(int action) = 0;
 };

@@ -8,6 +8,7 @@
 //   runs/<stem>-seed<seed>.csv     one unit's episodes     } a unit's files, complete on their
 //   runs/<stem>-seed<seed>.json    its record (written last) } own: read_unit() reads them back
 //   runs/<stem>-seed<seed>.time.json  its wall-clock times
+//   runs/<stem>-seed<seed>.q/         its final Q, with --save-q (saved_q.hpp)
 //   episodes.csv  conditions.csv  summary.json  summary.csv  timings.csv   (when all units are done)
 //
 // Every file except provenance.json, status.json, timings.csv, the

@@ -36,6 +36,10 @@ struct RunOptions {
     std::vector<std::uint64_t> seeds;  ///< empty: the plan's
     /// Where the units run; null: a ThreadScheduler with `threads` threads.
     UnitScheduler* scheduler = nullptr;
+    /// Save each unit's final Q in the run folder (saved_q.hpp), for `ebnn
+    /// evaluate` and `ebnn trajectory`. A resumed unit counts as done only
+    /// if its Q is saved too (else it runs again, with the same results).
+    bool save_q = false;
     /// For provenance.json: the command line that started the run.
     std::vector<std::string> command_line;
     // Progress, for a person; every callback may be empty and is called
@@ -51,11 +55,19 @@ struct RunOptions {
     MessageSink on_message;
 };
 
+/// Receives a unit's final Q once, after its last episode and before its
+/// test conditions are evaluated.
+using TrainedQSink = std::function<void(const rl::QFunction& q)>;
+
 /// One (variant, seed) run.
 RunResult run_single(const ExperimentPlan& plan, const VariantPlan& variant, std::uint64_t seed,
                      PluginRegistry& registry, DomainTheoryCache& cache,
                      const std::function<void(const RunResult&, const EpisodeRecord&)>& on_episode = {},
-                     const MessageSink& on_message = {});
+                     const MessageSink& on_message = {}, const TrainedQSink& on_trained = {});
+
+/// The reset seeds of a run's test starts (its "test_starts" stream): the
+/// first `count` of one sequence, so fewer starts are a prefix of more.
+std::vector<std::uint64_t> test_starts(int count, std::uint64_t seed);
 
 /// Runs every unit not yet done in the run folder, then writes the results.
 /// With a scheduler of several processes, every process calls it; only the

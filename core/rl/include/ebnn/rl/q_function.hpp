@@ -29,6 +29,10 @@ public:
     double value_scale() const { return value_scale_; }
     bool fitted(int action) const { return fitted_[static_cast<std::size_t>(action)]; }
     bool supports_slopes() const;
+    /// Action `action`'s trainable approximator (to save it); null for a fixed Q.
+    std::shared_ptr<const Approximator> approximator(int action) const;
+    double lower_bound() const { return lo_; }  ///< set_bounds' lo (-infinity: none)
+    double upper_bound() const { return hi_; }  ///< set_bounds' hi (+infinity: none)
 
     /// Clamp every value to [lo, hi]: the range the true Q can take (with
     /// pay-offs of +-100 only at the end, |Q| <= 100). Where a value is
