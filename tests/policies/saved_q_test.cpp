@@ -48,6 +48,14 @@ json small_config() {
     })");
 }
 
+// small_config() with other seeds and episodes.
+json smaller(std::vector<int> seeds, int episodes) {
+    json config = small_config();
+    config["seeds"] = seeds;
+    config["learner"]["episodes"] = episodes;
+    return config;
+}
+
 // Runs `config` into dir/run (saving Qs), with its domain-theory cache in dir.
 void run_into(const test::TempDir& dir, const json& config, bool save_q,
               ExistingRun existing = ExistingRun::refuse) {
@@ -180,9 +188,7 @@ TEST_CASE("a corrupt, missing or foreign saved Q is refused, naming the file", "
 TEST_CASE("an unknown variant or seed, or a folder that is not a run, is refused naming what there is",
           "[saved-q]") {
     test::TempDir dir;
-    json config = small_config();
-    config["seeds"] = {1, 2};
-    config["learner"]["episodes"] = 1;
+    const json config = smaller({1, 2}, 1);
     run_into(dir, config, false);
     PluginRegistry registry;
     const auto run = open_saved_run(dir / "run", registry);
@@ -200,9 +206,7 @@ TEST_CASE("an unknown variant or seed, or a folder that is not a run, is refused
 
 TEST_CASE("a conditions file is validated by its schema and the environment plugin", "[saved-q]") {
     test::TempDir dir;
-    json config = small_config();
-    config["seeds"] = {1};
-    config["learner"]["episodes"] = 1;
+    const json config = smaller({1}, 1);
     run_into(dir, config, false);
     PluginRegistry registry;
     const auto run = open_saved_run(dir / "run", registry);
@@ -229,9 +233,7 @@ TEST_CASE("a conditions file is validated by its schema and the environment plug
 TEST_CASE("--resume keeps the saved Qs of kept units and saves those missing by running their units again",
           "[saved-q]") {
     test::TempDir dir;
-    json config = small_config();
-    config["seeds"] = {1, 2};
-    config["learner"]["episodes"] = 2;
+    json config = smaller({1, 2}, 2);
     config["variants"] = json::array({json{{"name", "EBNN"}}});
     run_into(dir, config, true);
     const fs::path kept = saved_q_dir(dir / "run", "ebnn-seed1");
