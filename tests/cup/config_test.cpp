@@ -13,7 +13,8 @@ TEST_CASE("the shipped configs validate and resolve their paths") {
         const auto c = load_config(std::string(EBNN_CUP_SOURCE_DIR "/") + file);
         CHECK(c.rules == std::filesystem::path(EBNN_CUP_SOURCE_DIR) / "cup.rules");
         CHECK(c.faulty_rules.size() == 2);
-        CHECK(c.scenarios.size() == 3);
+        // cup.json adds four scenarios with networks trained from the faulty rule files.
+        CHECK(c.scenarios.size() == (file == std::string("cup.json") ? 7u : 3u));
         CHECK(c.domain_theory.network.approximator == "mlp");
         CHECK(c.resolved.at("ebl").at("rules") == c.rules.string());
     }

@@ -63,6 +63,15 @@ CupConfig parse_config(const nlohmann::json& config, const fs::path& base_dir, c
         const std::string where = context + ": at /experiment/scenarios/" + std::to_string(i);
         Scenario scenario{s.at("name").get<std::string>(), s.at("theory").get<std::string>(),
                           read_arbitration(s.at("arbitration"), where + "/arbitration"), s.at("arbitration")};
+        const bool from_rules = scenario.theory == "rules";
+        if (from_rules != s.contains("rules"))
+            throw ConfigError(where + (from_rules ? ": theory \"rules\" needs \"rules\", the rule file to train the "
+                                                    "networks from"
+                                                  : "/rules: only a scenario with theory \"rules\" takes a rule file"));
+        if (from_rules) {
+            scenario.rules = resolve(base_dir, s.at("rules").get<std::string>());
+            c.resolved["experiment"]["scenarios"][i]["rules"] = scenario.rules.string();
+        }
         if (!names.insert(scenario.name).second)
             throw ConfigError(where + "/name: scenario name \"" + scenario.name + "\" is used twice");
         c.scenarios.push_back(std::move(scenario));

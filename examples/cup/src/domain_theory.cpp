@@ -2,7 +2,9 @@
 
 #include <functional>
 
+#include "cup/ebl.hpp"
 #include "cup/features.hpp"
+#include "ebnn/error.hpp"
 #include "ebnn/random.hpp"
 
 namespace ebnn::cup {
@@ -12,7 +14,7 @@ namespace {
 std::shared_ptr<Approximator> train_net(PluginRegistry& registry, const DomainTheorySpec& spec_in,
                                         const std::string& name, std::size_t examples, std::uint64_t seed,
                                         const std::string& context,
-                                        const std::function<Vector(const CupObject&)>& input, Concept label) {
+                                        const std::function<Vector(const CupObject&)>& input, const Concept& label) {
     const NetSpec& net = spec_in.network;
     CupGenerator generator(derive_seed(seed, name + "-data"), spec_in.positive_fraction, label);
     const auto objects = generator.draw(examples);
@@ -32,18 +34,43 @@ std::shared_ptr<Approximator> train_net(PluginRegistry& registry, const DomainTh
 
 }  // namespace
 
+TheoryConcepts true_concepts() { return {is_liftable, holds_liquid, is_cup}; }
+
+TheoryConcepts rule_concepts(std::shared_ptr<const HornTheory> rules, const std::string& context) {
+    const auto proves = [rules](const char* head) {
+        return [rules, head](const CupObject& o) {
+            const auto f = facts(o);
+            return explain(*rules, head, f) != nullptr;
+        };
+    };
+    TheoryConcepts c{proves("is_liftable"), proves("holds_liquid"), proves("is_cup")};
+    // The generator draws each class by rejection: both must occur.
+    CupGenerator uniform(0, std::nullopt);
+    const auto objects = uniform.draw(2000);
+    for (const auto& [name, concept_] : {std::pair<const char*, const Concept*>{"is_liftable", &c.is_liftable},
+                                         {"holds_liquid", &c.holds_liquid}, {"is_cup", &c.is_cup}}) {
+        std::size_t yes = 0;
+        for (const auto& o : objects) yes += (*concept_)(o) ? 1 : 0;
+        if (yes == 0 || yes == objects.size())
+            throw ConfigError(context + ": the rules make '" + name + "' " + (yes ? "true of every" : "true of no") +
+                              " object, so no network can be trained on it");
+    }
+    return c;
+}
+
 NeuralDomainTheory train_domain_theory(PluginRegistry& registry, const DomainTheorySpec& net, std::size_t examples,
-                                       std::uint64_t seed, const std::string& context) {
+                                       std::uint64_t seed, const std::string& context,
+                                       const TheoryConcepts& concepts) {
     NeuralDomainTheory t;
     const auto features = [](const CupObject& o) { return encode(o); };
-    const auto intermediate = [](const CupObject& o) {
+    const auto intermediate = [&concepts](const CupObject& o) {
         Vector z(2);
-        z << encode(is_liftable(o)), encode(holds_liquid(o));
+        z << encode(concepts.is_liftable(o)), encode(concepts.holds_liquid(o));
         return z;
     };
-    t.f1 = train_net(registry, net, "f1", examples, seed, context, features, is_liftable);
-    t.f2 = train_net(registry, net, "f2", examples, seed, context, features, holds_liquid);
-    t.f3 = train_net(registry, net, "f3", examples, seed, context, intermediate, is_cup);
+    t.f1 = train_net(registry, net, "f1", examples, seed, context, features, concepts.is_liftable);
+    t.f2 = train_net(registry, net, "f2", examples, seed, context, features, concepts.holds_liquid);
+    t.f3 = train_net(registry, net, "f3", examples, seed, context, intermediate, concepts.is_cup);
     t.chain = sequence({parallel({t.f1, t.f2}), t.f3});
     return t;
 }

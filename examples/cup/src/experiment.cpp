@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "cup/domain_theory.hpp"
+#include "cup/horn.hpp"
 #include "ebnn/error.hpp"
 #include "ebnn/random.hpp"
 
@@ -93,14 +94,29 @@ struct Samples {
 
 }  // namespace
 
+std::string theory_label(const Scenario& scenario) {
+    return scenario.theory == "rules" ? scenario.rules.filename().string() : scenario.theory;
+}
+
 ExperimentResults run_experiment(const CupConfig& config, PluginRegistry& registry, std::ostream* progress) {
     std::vector<std::string> methods{"backprop"};
     std::vector<std::unique_ptr<ArbitrationPolicy>> policies;
     bool need_strong = false, need_weak = false;
+    // Theories trained from rule files, by label, in scenario order.
+    std::vector<std::pair<std::string, TheoryConcepts>> rule_theories;
+    const std::vector<std::string> features(feature_names().begin(), feature_names().end());
     for (const auto& s : config.scenarios) {
         methods.push_back(s.name);
         policies.push_back(make_arbitration(s.arbitration, "scenario " + s.name));
-        (s.theory == "strong" ? need_strong : need_weak) = true;
+        if (s.theory != "rules") {
+            (s.theory == "strong" ? need_strong : need_weak) = true;
+            continue;
+        }
+        const std::string label = theory_label(s);
+        if (std::none_of(rule_theories.begin(), rule_theories.end(), [&](const auto& t) { return t.first == label; }))
+            rule_theories.emplace_back(
+                label, rule_concepts(std::make_shared<const HornTheory>(HornTheory::load(s.rules, features)),
+                                     "scenario " + s.name + ": " + s.rules.string()));
     }
     const std::size_t n_max = *std::max_element(config.n_values.begin(), config.n_values.end());
     const TestSet test = make_test_set(derive_seed(config.seed, "test"), config.test_examples, config.positive_fraction);
@@ -120,6 +136,17 @@ ExperimentResults run_experiment(const CupConfig& config, PluginRegistry& regist
                                        derive_seed(seed, "weak-theory"), "domain_theory (weak)");
             theory_samples["weak"].add(evaluate(*weak.chain, test), 0.0);
         }
+        std::map<std::string, NeuralDomainTheory> from_rules;
+        for (const auto& [label, concepts] : rule_theories) {
+            // Trained like the strong theory, but on what the rules say.
+            auto& t = from_rules[label] = train_domain_theory(registry, config.domain_theory, config.strong_examples,
+                                                              derive_seed(seed, "rules-theory-" + label),
+                                                              "domain_theory (" + label + ")", concepts);
+            theory_samples[label].add(evaluate(*t.chain, test), 0.0);
+        }
+        const auto theory_of = [&](const Scenario& s) -> const NeuralDomainTheory& {
+            return s.theory == "rules" ? from_rules.at(theory_label(s)) : s.theory == "strong" ? strong : weak;
+        };
         CupGenerator generator(derive_seed(seed, "train"), config.positive_fraction);
         const auto pool = generator.draw(n_max);  // nested training sets: size n is the first n
 
@@ -137,8 +164,8 @@ ExperimentResults run_experiment(const CupConfig& config, PluginRegistry& regist
             for (std::size_t k = 0; k < config.scenarios.size(); ++k) {
                 const auto& scenario = config.scenarios[k];
                 TrainingSet data = values;
-                const double mean_alpha = add_explanation_slopes(
-                    data, (scenario.theory == "strong" ? strong : weak).domain_theory(), *policies[k]);
+                const double mean_alpha =
+                    add_explanation_slopes(data, theory_of(scenario).domain_theory(), *policies[k]);
                 auto f = registry.create_approximator(config.target_net.approximator, spec, "target");
                 if (!f->supports_slopes())
                     throw ConfigError("target: approximator \"" + config.target_net.approximator +
@@ -156,9 +183,16 @@ ExperimentResults run_experiment(const CupConfig& config, PluginRegistry& regist
             const auto& s = samples.at({method, n});
             results.rows.push_back({method, n, summarize(s.accuracy), summarize(s.rms), summarize(s.alpha)});
         }
-    for (const auto& [name, s] : theory_samples)
-        results.theories.push_back({name, name == "strong" ? config.strong_examples : config.weak_examples,
+    // The built-in theories first, then those from rule files in scenario order.
+    std::vector<std::string> theories;
+    for (const char* name : {"strong", "weak"})
+        if (theory_samples.count(name)) theories.push_back(name);
+    for (const auto& t : rule_theories) theories.push_back(t.first);
+    for (const auto& name : theories) {
+        const auto& s = theory_samples.at(name);
+        results.theories.push_back({name, name == "weak" ? config.weak_examples : config.strong_examples,
                                     summarize(s.accuracy), summarize(s.rms)});
+    }
     return results;
 }
 

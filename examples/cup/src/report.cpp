@@ -3,12 +3,14 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 #include <fmt/format.h>
 
+#include "cup/experiment.hpp"
 #include "ebnn/files.hpp"
 #include "ebnn/finite_difference.hpp"
 
@@ -52,18 +54,35 @@ void print_chain_explanation(std::ostream& out, const NeuralDomainTheory& theory
                        (slope - numeric).cwiseAbs().maxCoeff());
 }
 
-std::string results_table(const ExperimentResults& results, const CupConfig& config) {
-    std::vector<std::string> methods{"backprop"};
-    for (const auto& s : config.scenarios) methods.push_back(s.name);
-    std::ostringstream t;
-    t << fmt::format("test set: {} objects ({:.0f}% cups); mean over {} repeat(s); acc = accuracy, rms = RMS error "
-                     "vs 0.8/0.2, alpha = mean slope weight\n",
-                     config.test_examples, 100.0 * config.positive_fraction, config.repeats);
-    for (const auto& s : config.scenarios)
-        t << fmt::format("  {:<14} EBNN, {} domain theory, {}\n", s.name, s.theory, s.arbitration_block.dump());
-    for (const auto& q : results.theories)
-        t << fmt::format("  {} domain theory ({} examples per net): chain alone acc {:.3f}, rms {:.3f}\n", q.theory,
-                         q.examples, q.accuracy.mean, q.rms.mean);
+namespace {
+
+// The methods of each table and plot row: backprop, then up to four
+// scenarios in config order, a new group where the scenarios switch between
+// the built-in theories and those from rule files.
+std::vector<std::vector<std::string>> method_groups(const CupConfig& config) {
+    std::vector<std::vector<std::string>> groups;
+    bool last_rules = false;
+    for (const auto& s : config.scenarios) {
+        const bool rules = s.theory == "rules";
+        if (groups.empty() || rules != last_rules || groups.back().size() == 5) groups.push_back({"backprop"});
+        groups.back().push_back(s.name);
+        last_rules = rules;
+    }
+    if (groups.empty()) groups.push_back({"backprop"});
+    return groups;
+}
+
+std::string theory_text(const std::string& label) {
+    return label == "strong" || label == "weak" ? label + " domain theory" : "domain theory from " + label;
+}
+
+}  // namespace
+
+namespace {
+
+// One table: a column pair (or triple) per method, a row per n.
+void method_table(std::ostringstream& t, const ExperimentResults& results, const CupConfig& config,
+                  const std::vector<std::string>& methods) {
     t << fmt::format("{:>4} ", "n");
     for (const auto& m : methods) t << fmt::format("| {:<21}", m);
     t << "\n" << fmt::format("{:>4} ", "");
@@ -78,6 +97,25 @@ std::string results_table(const ExperimentResults& results, const CupConfig& con
                                   : fmt::format("| {:6.3f} {:6.3f} {:7.2f}", r.accuracy.mean, r.rms.mean, r.alpha.mean));
         }
         t << "\n";
+    }
+}
+
+}  // namespace
+
+std::string results_table(const ExperimentResults& results, const CupConfig& config) {
+    std::ostringstream t;
+    t << fmt::format("test set: {} objects ({:.0f}% cups); mean over {} repeat(s); acc = accuracy, rms = RMS error "
+                     "vs 0.8/0.2, alpha = mean slope weight\n",
+                     config.test_examples, 100.0 * config.positive_fraction, config.repeats);
+    for (const auto& s : config.scenarios)
+        t << fmt::format("  {:<14} EBNN, {}, {}\n", s.name, theory_text(theory_label(s)), s.arbitration_block.dump());
+    for (const auto& q : results.theories)
+        t << fmt::format("  {} ({} examples per net): chain alone acc {:.3f}, rms {:.3f}\n", theory_text(q.theory),
+                         q.examples, q.accuracy.mean, q.rms.mean);
+    const auto groups = method_groups(config);
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+        if (g > 0) t << "\n";
+        method_table(t, results, config, groups[g]);
     }
     return t.str();
 }
@@ -120,19 +158,28 @@ bool write_plot(const fs::path& dir, const ExperimentResults& results, const Cup
         }
         gp += "EOD\n";
     }
-    gp += fmt::format("set terminal pngcairo size 1100,450 font ',10'\nOUTPUT\n"
-                      "set multiplot layout 1,2 title 'Cup example: backprop vs EBNN (mean over {} repeats)'\n"
-                      "set grid\nset logscale x 2\nset xlabel 'training examples n'\n",
-                      config.repeats);
-    auto plot = [&](const char* ylabel, int column, const char* key) {
+    // One row of two panels per group of methods (method_groups); error bars:
+    // one standard deviation over repeats, each method shifted a little
+    // along n so that the bars do not hide each other.
+    const auto groups = method_groups(config);
+    gp += fmt::format("set terminal pngcairo size 1100,{} font ',10'\nOUTPUT\n"
+                      "set multiplot layout {},2 title 'Cup example: backprop vs EBNN (mean over {} repeats; "
+                      "error bars: one standard deviation over repeats)'\n"
+                      "set grid\nset logscale x 2\nset xlabel 'training examples n'\nset bars small\n",
+                      450 * groups.size(), groups.size(), config.repeats);
+    auto plot = [&](const std::vector<std::string>& group, const char* ylabel, int column, const char* key) {
         std::string s = fmt::format("set ylabel '{}'\nset key {}\nplot ", ylabel, key);
-        for (std::size_t k = 0; k < methods.size(); ++k)
-            s += fmt::format("{}{} using 1:{} with linespoints lw 2 title '{}'", k ? ", " : "", block(methods[k]),
-                             column, methods[k]);
+        for (std::size_t k = 0; k < group.size(); ++k) {
+            const double shift = std::exp2(0.04 * (static_cast<double>(k) - 0.5 * static_cast<double>(group.size() - 1)));
+            s += fmt::format("{}{} using ($1*{:.4f}):{}:{} with yerrorlines lw 2 title '{}'", k ? ", " : "",
+                             block(group[k]), shift, column, column + 1, group[k]);
+        }
         return s + "\n";
     };
-    gp += plot("test accuracy", 2, "bottom right");
-    gp += plot("test RMS error", 4, "top right");
+    for (const auto& group : groups) {
+        gp += plot(group, "test accuracy", 2, "bottom right");
+        gp += plot(group, "test RMS error", 4, "top right");
+    }
     gp += "unset multiplot\n";
     const std::string marker = "OUTPUT";
     std::string shipped = gp, temporary = gp;

@@ -29,9 +29,12 @@ struct DomainTheorySpec {
 /// explains the examples, and how their slopes are weighted.
 struct Scenario {
     std::string name;
-    std::string theory;          ///< "strong" or "weak"
+    std::string theory;          ///< "strong", "weak" or "rules"
     ArbitrationSettings arbitration;  ///< from the scenario's "arbitration" block
     nlohmann::json arbitration_block;  ///< that block as written, for the report
+    /// theory "rules": the rule file whose concepts the networks learn
+    /// (strong_examples each; domain_theory.hpp, rule_concepts).
+    std::filesystem::path rules;
 };
 
 struct CupConfig {

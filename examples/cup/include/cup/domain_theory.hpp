@@ -8,6 +8,8 @@
 #include <memory>
 
 #include "cup/config.hpp"
+#include "cup/features.hpp"
+#include "cup/horn.hpp"
 #include "ebnn/approximator.hpp"
 #include "ebnn/chain.hpp"
 #include "ebnn/explanation.hpp"
@@ -25,11 +27,28 @@ struct NeuralDomainTheory {
     ModelDomainTheory domain_theory() const { return ModelDomainTheory(chain); }
 };
 
+/// What the three networks learn: is_liftable (f1), holds_liquid (f2) and
+/// is_cup of those two (f3).
+struct TheoryConcepts {
+    Concept is_liftable, holds_liquid, is_cup;
+};
+
+/// The true concepts of Fig. 1(b).
+TheoryConcepts true_concepts();
+
+/// The concepts a rule file defines: a head holds for an object when the
+/// rules prove it from the object's features (Prover). So networks trained
+/// on them learn the same defect symbolic EBL reasons with (a missing rule,
+/// a wrong one). Throws ConfigError naming `context` when a head is true of
+/// every object or of none (no data of both classes could be drawn).
+TheoryConcepts rule_concepts(std::shared_ptr<const HornTheory> rules, const std::string& context);
+
 /// Trains f1, f2, f3 on `examples` objects each (seeded streams "f1-data",
 /// "f2-data", "f3-data", "f1-init", ... of `seed`), drawn with
 /// spec.positive_fraction of positives for each net's own concept. f3 learns
-/// from the true intermediate concepts, as if from earlier, separate experience.
+/// from the intermediate concepts, as if from earlier, separate experience.
 NeuralDomainTheory train_domain_theory(PluginRegistry& registry, const DomainTheorySpec& spec, std::size_t examples,
-                                       std::uint64_t seed, const std::string& context);
+                                       std::uint64_t seed, const std::string& context,
+                                       const TheoryConcepts& concepts = true_concepts());
 
 }  // namespace ebnn::cup

@@ -52,7 +52,7 @@ struct ResultRow {
 };
 
 struct TheoryQuality {
-    std::string theory;  ///< "strong" or "weak"
+    std::string theory;  ///< "strong", "weak" or a rule file's name (theory_label)
     std::size_t examples = 0;
     Summary accuracy, rms;
 };
@@ -64,6 +64,10 @@ struct ExperimentResults {
     /// The row of `method` at `n`; throws Error when absent.
     const ResultRow& at(const std::string& method, std::size_t n) const;
 };
+
+/// How tables name a scenario's domain theory: "strong", "weak", or the
+/// rule file's name.
+std::string theory_label(const Scenario& scenario);
 
 /// Runs every repeat: trains the domain theories it needs, then for each n
 /// the backprop and EBNN target nets from identical initial weights and data.

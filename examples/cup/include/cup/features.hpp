@@ -15,6 +15,7 @@
 // An object is thus a vector of kInputCount = 9 values.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -76,7 +77,8 @@ struct LabelledObject {
 /// The four training examples of Fig. 1(a), exactly as printed.
 std::vector<LabelledObject> figure1_examples();
 
-using Concept = bool (*)(const CupObject&);
+/// A concept: the true one of Fig. 1(b), or what a rule file says (domain_theory.hpp).
+using Concept = std::function<bool(const CupObject&)>;
 
 /// Draws objects with each binary feature true with probability 1/2 and a
 /// uniform color. With `positive_fraction`, first draws the class (`label`
