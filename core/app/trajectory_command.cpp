@@ -104,7 +104,7 @@ std::string map_objects(const json& map, std::array<double, 4>& bounds, int& obj
 }
 
 std::string gnuplot_script(const std::vector<Path>& paths, const std::string& title, const std::string& plugin) {
-    std::string script = fmt::format("set title {}\nset size ratio -1\nset key outside right top\n"
+    std::string script = fmt::format("set title {}\nset size ratio -1\nset key below\n"
                                      "set xlabel 'x'\nset ylabel 'y'\nset linetype cycle 8\n",
                                      gnuplot::double_quoted(title));
     // Every distinct map (a marker drawn anew per start) under the paths.
@@ -209,7 +209,7 @@ int trajectory(const TrajectoryArgs& args, const GlobalOptions& global) {
     const std::string title = fmt::format("{}: {}, seed {}, greedy policy of the saved Q in '{}'\n"
                                           "o: start, x: collision; gray: walls and obstacles, green: goal",
                                           run.plan.name, unit.variant->name, unit.seed, world.name);
-    gnuplot::draw(gnuplot_script(paths, title, world.environment.plugin), out, 1000, 800);
+    gnuplot::draw(gnuplot_script(paths, title, world.environment.plugin), out, 800, 900);
     std::cout << out.string() << "\n";
     return 0;
 }

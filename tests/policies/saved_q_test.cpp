@@ -126,13 +126,12 @@ TEST_CASE("fewer test starts are the first of the run's", "[saved-q]") {
     const auto run = open_saved_run(dir / "run", registry);
     const auto& unit = run.units.front();
     const auto saved = load_unit_q(run, unit, registry);
-    CHECK(test_starts(3, unit.seed) ==
-          std::vector<std::uint64_t>(test_starts(8, unit.seed).begin(), test_starts(8, unit.seed).begin() + 3));
+    const auto eight = test_starts(8, unit.seed);
+    CHECK(test_starts(3, unit.seed) == std::vector<std::uint64_t>(eight.begin(), eight.begin() + 3));
     const auto world = worlds_of(run.plan, *unit.variant).front();
     const auto e = evaluate_saved_q(saved.q, *unit.variant, unit.seed, world, 3, registry);
     const auto env = registry.create_environment("simworld", world.environment.params);
-    const auto starts = test_starts(8, unit.seed);
-    const auto first3 = rl::evaluate_greedy(*env, saved.q, {starts.begin(), starts.begin() + 3},
+    const auto first3 = rl::evaluate_greedy(*env, saved.q, {eight.begin(), eight.begin() + 3},
                                             unit.variant->learner.max_steps, unit.variant->learner.success_reward);
     CHECK(e.success_rate == first3.success_rate);
     CHECK(e.mean_steps == first3.mean_steps);
