@@ -62,7 +62,7 @@ CupConfig parse_config(const nlohmann::json& config, const fs::path& base_dir, c
         const auto& s = ex.at("scenarios")[i];
         const std::string where = context + ": at /experiment/scenarios/" + std::to_string(i);
         Scenario scenario{s.at("name").get<std::string>(), s.at("theory").get<std::string>(),
-                          read_arbitration(s.at("arbitration"), where + "/arbitration"), s.at("arbitration")};
+                          read_arbitration(s.at("arbitration"), where + "/arbitration"), s.at("arbitration"), {}};
         const bool from_rules = scenario.theory == "rules";
         if (from_rules != s.contains("rules"))
             throw ConfigError(where + (from_rules ? ": theory \"rules\" needs \"rules\", the rule file to train the "
