@@ -229,7 +229,7 @@ TEST_CASE("a conditions file is validated by its schema and the environment plug
     CHECK_THAT(error_of([&] { find_world(worlds, "nope"); }), Contains("no condition 'nope'") && Contains("'far goal'"));
 }
 
-TEST_CASE("--resume keeps the saved Qs of kept units and saves those missing by running their units again",
+TEST_CASE("a resumed run keeps the saved Qs of kept units and saves those missing by running their units again",
           "[saved-q]") {
     test::TempDir dir;
     json config = smaller({1, 2}, 2);
