@@ -56,7 +56,8 @@ struct Toy {
 // Every file of a run folder that must not depend on how the run went.
 const char* const kResultFiles[] = {"config.resolved.json", "versions.json", "seeds.json", "episodes.csv",
                                     "conditions.csv", "runs/ebnn-seed3.csv", "runs/ebnn-seed3.json",
-                                    "runs/induction-seed4.csv", "runs/induction-seed4.json"};
+                                    "runs/induction-seed4.csv", "runs/induction-seed4.json", "diagnostics.csv",
+                                    "runs/ebnn-seed3.diagnostics.csv"};
 
 json without_seconds(json j) {
     if (j.is_object()) {
@@ -91,10 +92,16 @@ TEST_CASE("a unit's files read back as the result that was written, to the bit")
             CHECK(back->episodes[e].test_mean_steps == r.episodes[e].test_mean_steps);
             CHECK(back->episodes[e].mean_alpha == r.episodes[e].mean_alpha);
             CHECK(back->episodes[e].seconds == r.episodes[e].seconds);
+            CHECK(back->episodes[e].exploration.end == r.episodes[e].exploration.end);
+            CHECK(back->episodes[e].exploration.q_spread == r.episodes[e].exploration.q_spread);
+            CHECK(back->episodes[e].exploration.tied_fraction == r.episodes[e].exploration.tied_fraction);
         }
         REQUIRE(back->conditions.size() == r.conditions.size());
         CHECK(back->conditions[1].test_success == r.conditions[1].test_success);
     }
+    // Nor is one without its diagnostics.
+    fs::remove(toy.dir / "out" / "runs" / (units[1].id() + ".diagnostics.csv"));
+    CHECK_FALSE(experiment::read_unit(toy.dir / "out", units[1]));
     // A unit without its record is not complete.
     fs::remove(toy.dir / "out" / "runs" / (units[0].id() + ".json"));
     CHECK_FALSE(experiment::read_unit(toy.dir / "out", units[0]));
@@ -266,4 +273,24 @@ TEST_CASE("the runner hands its units to the scheduler it is given") {
     // Longest first: the EBNN variant's units (domain theory) before induction's.
     CHECK(scheduler.seen[0] < 2);
     CHECK(scheduler.seen[1] < 2);
+}
+
+TEST_CASE("the summary counts each run's goals, crashes and time-outs and the runs that never reached the goal") {
+    Toy toy;
+    const auto result = toy.run(toy.dir / "out");
+    const std::string diagnostics = read(toy.dir / "out" / "diagnostics.csv");
+    CHECK_THAT(diagnostics, Catch::StartsWith("variant,seed,episode,end,q_spread,tied_fraction\n"));
+    for (const auto& v : result.summary["variants"]) {
+        int no_goal = 0;
+        for (const auto& r : v["per_run"]) {
+            CHECK(r["goals"].get<int>() + r["crashes"].get<int>() + r["timeouts"].get<int>() == 3);
+            no_goal += r["first_goal_episode"].is_null() ? 1 : 0;
+            CHECK(r["first_goal_episode"].is_null() == (r["goals"] == 0));
+            CHECK(r.contains("mean_q_spread"));
+            CHECK(r.contains("mean_tied_fraction"));
+        }
+        CHECK(v["statistics"]["never_reach_goal"] == no_goal);
+    }
+    // The first episode acts on a Q fitted to nothing (0 everywhere): every visited state is a tie.
+    for (const auto& run : result.runs) CHECK(run.episodes.front().exploration.tied_fraction == 1.0);
 }

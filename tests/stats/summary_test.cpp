@@ -161,3 +161,19 @@ TEST_CASE("a variant with a domain theory whose mean alpha is 0 is warned about"
     CHECK_THAT(s["warnings"][0].get<std::string>(), Catch::Contains("variant 'zero': mean alpha is 0"));
     CHECK_THAT(format_summary(s), Catch::Contains("warning: variant 'zero'"));
 }
+
+TEST_CASE("the summary counts the runs whose exploring episodes never reached the goal") {
+    const auto plan = plan_of({variant("induction", Policy::induction)});
+    std::vector<RunResult> runs{run("induction", 1, 0.0), run("induction", 2, 0.5), run("induction", 3, 0.5)};
+    runs[1].episodes[1].exploration.end = rl::EpisodeEnd::goal;
+    runs[2].episodes[0].exploration.end = rl::EpisodeEnd::crash;
+    const json s = make_summary(plan, runs, 1.0, 1);
+    const json& v = entry(s, "induction");
+    CHECK(v["statistics"]["never_reach_goal"] == 2);
+    CHECK(v["per_run"][1]["first_goal_episode"] == 2);
+    CHECK(v["per_run"][0]["first_goal_episode"].is_null());
+    CHECK(v["per_run"][2]["crashes"] == 1);
+    CHECK(v["per_run"][2]["timeouts"] == 2);
+    CHECK_THAT(summary_csv(s), Catch::Contains(",wilcoxon_method,never_reach_goal\n"));
+    CHECK_THAT(format_summary(s), Catch::Contains("no goal"));
+}

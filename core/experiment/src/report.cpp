@@ -9,6 +9,7 @@
 #include "ebnn/plugin.hpp"
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
+#include "ebnn/experiment/diagnostics.hpp"
 #include "ebnn/experiment/summary.hpp"
 #include "ebnn/version.hpp"
 
@@ -96,6 +97,7 @@ void write_results(const fs::path& out_dir, const ExperimentResult& result) {
         for (const auto& e : r.episodes) csv += fmt::format("\"{}\",{},{}\n", r.variant, r.seed, csv_row(e, false));
     write_file_atomically(out_dir / "episodes.csv", csv);
     write_file_atomically(out_dir / "timings.csv", timings_csv(result.runs));
+    write_file_atomically(out_dir / "diagnostics.csv", diagnostics_csv(result.runs));
     if (std::any_of(result.runs.begin(), result.runs.end(), [](const RunResult& r) { return !r.conditions.empty(); }))
         write_file_atomically(out_dir / "conditions.csv", conditions_csv(result.runs));
     write_file_atomically(out_dir / "summary.json", result.summary.dump(2) + "\n");

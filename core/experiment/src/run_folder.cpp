@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "ebnn/error.hpp"
+#include "ebnn/experiment/diagnostics.hpp"
 #include "ebnn/experiment/report.hpp"
 #include "ebnn/files.hpp"
 #include "ebnn/plugin.hpp"
@@ -30,6 +31,7 @@ fs::path runs_dir(const fs::path& dir) { return dir / "runs"; }
 fs::path csv_file(const fs::path& dir, const Unit& u) { return runs_dir(dir) / (u.id() + ".csv"); }
 fs::path record_file(const fs::path& dir, const Unit& u) { return runs_dir(dir) / (u.id() + ".json"); }
 fs::path time_file(const fs::path& dir, const Unit& u) { return runs_dir(dir) / (u.id() + ".time.json"); }
+fs::path diagnostics_file(const fs::path& dir, const Unit& u) { return runs_dir(dir) / (u.id() + ".diagnostics.csv"); }
 
 json read_json(const fs::path& file) {
     try {
@@ -138,6 +140,7 @@ std::vector<Unit> units_of(const ExperimentPlan& plan, const std::vector<std::ui
 
 void write_unit(const fs::path& dir, const Unit& unit, const RunResult& run) {
     write_file_atomically(csv_file(dir, unit), episodes_csv(run, false));
+    write_file_atomically(diagnostics_file(dir, unit), unit_diagnostics_csv(run));
     json seconds = json::array();
     for (const auto& e : run.episodes) seconds.push_back(e.seconds);
     write_file_atomically(time_file(dir, unit), json{{"seconds", run.seconds}, {"episodes", seconds}}.dump(2) + "\n");
@@ -155,7 +158,8 @@ void write_unit(const fs::path& dir, const Unit& unit, const RunResult& run) {
 
 std::optional<RunResult> read_unit(const fs::path& dir, const Unit& unit) {
     const fs::path record_path = record_file(dir, unit);
-    if (!fs::exists(record_path) || !fs::exists(csv_file(dir, unit)) || !fs::exists(time_file(dir, unit)))
+    if (!fs::exists(record_path) || !fs::exists(csv_file(dir, unit)) || !fs::exists(time_file(dir, unit)) ||
+        !fs::exists(diagnostics_file(dir, unit)))
         return std::nullopt;
     const json record = read_json(record_path);
     const json times = read_json(time_file(dir, unit));
@@ -167,6 +171,7 @@ std::optional<RunResult> read_unit(const fs::path& dir, const Unit& unit) {
             throw Error(record_path.string() + ": the record of variant '" + run.variant + "' seed " +
                         std::to_string(run.seed) + ", not of unit " + unit.id());
         run.episodes = read_episodes(csv_file(dir, unit));
+        read_unit_diagnostics(diagnostics_file(dir, unit), run.episodes);
         const auto episodes = record.at("episodes").get<std::size_t>();
         const auto& seconds = times.at("episodes");
         if (run.episodes.size() != episodes || seconds.size() != episodes ||

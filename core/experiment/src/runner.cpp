@@ -17,6 +17,7 @@
 #include "ebnn/experiment/thread_scheduler.hpp"
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
+#include "ebnn/rl/exploration_diagnostics.hpp"
 #include "ebnn/rl/learner.hpp"
 
 namespace ebnn::experiment {
@@ -109,6 +110,9 @@ void train(BuiltRun& run, const VariantPlan& variant, std::uint64_t seed, RunRes
     for (int e = 1; e <= variant.episodes; ++e) {
         const auto t0 = Clock::now();
         const auto outcome = run.learner->explore(env_rng.next());
+        // The Q it acted on, before the replay refits it.
+        const auto diagnostics =
+            rl::diagnose_episode(run.learner->episodes().back(), outcome.success, run.learner->q());
         const auto stats = run.learner->replay();
         const auto eval = evaluate(*run.env, run, variant.learner);
         EpisodeRecord rec;
@@ -119,6 +123,7 @@ void train(BuiltRun& run, const VariantPlan& variant, std::uint64_t seed, RunRes
         rec.test_mean_steps = eval.mean_steps;
         rec.mean_alpha = stats.mean_alpha;
         rec.seconds = seconds_since(t0);
+        rec.exploration = diagnostics;
         result.episodes.push_back(rec);
         if (on_episode) on_episode(result, rec);
     }

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "ebnn/arbitration.hpp"
+#include "ebnn/experiment/diagnostics.hpp"
 #include "ebnn/experiment/statistics.hpp"
 
 namespace ebnn::experiment {
@@ -38,6 +39,7 @@ json run_summary(const RunResult& r, double take_off_threshold) {
             {"domain_theory_rms", r.domain_theory_rms >= 0 ? json(r.domain_theory_rms) : json()},
             {"domain_theory", r.domain_theory_dir},
             {"seconds", r.seconds}};
+    out.update(run_diagnostics(r));
     if (!r.conditions.empty()) {
         json conditions = json::array();
         for (const auto& c : r.conditions)
@@ -105,9 +107,10 @@ json interval_json(const Interval& i) { return json::array({i.lo, i.hi}); }
 // Mean, bootstrap interval and median of each compared measure, and the
 // runs that never take off.
 json variant_statistics(const json& per_run) {
-    int grounded = 0;
+    int grounded = 0, no_goal = 0;
     for (const auto& r : per_run) grounded += r["takes_off"].get<bool>() ? 0 : 1;
-    json out = {{"never_take_off", grounded}};
+    for (const auto& r : per_run) no_goal += r["first_goal_episode"].is_null() ? 1 : 0;
+    json out = {{"never_take_off", grounded}, {"never_reach_goal", no_goal}};
     for (const char* measure : kComparedMeasures) {
         const auto values = measure_of(per_run, measure);
         if (values.empty()) {
@@ -264,10 +267,10 @@ std::string statistics_table(const json& summary) {
     const std::size_t width = name_width(summary);
     std::string out = fmt::format(
         "statistics over runs: mean [95% bootstrap interval], median; no take-off: runs with test success below "
-        "{:.2f} in every episode\n",
+        "{:.2f} in every episode; no goal: runs whose exploring episodes never reached the goal\n",
         summary.value("take_off_threshold", 0.1));
-    out += fmt::format("  {:<{}} {:>22} {:>7} {:>22} {:>7} {:>11}\n", "variant", width, "final success", "median",
-                       "mean success", "median", "no take-off");
+    out += fmt::format("  {:<{}} {:>22} {:>7} {:>22} {:>7} {:>11} {:>7}\n", "variant", width, "final success",
+                       "median", "mean success", "median", "no take-off", "no goal");
     for (const auto& v : summary["variants"]) {
         const json& st = v["statistics"];
         std::string row = fmt::format("  {:<{}}", v["name"].get<std::string>(), width);
@@ -276,8 +279,8 @@ std::string statistics_table(const json& summary) {
             row += fmt::format(" {:>22} {:>7}", with_interval(m["mean"], m["ci95"]),
                                m["median"].is_null() ? "-" : fmt::format("{:.3f}", m["median"].get<double>()));
         }
-        out += row + fmt::format(" {:>11}\n", fmt::format("{}/{}", st["never_take_off"].get<int>(),
-                                                            v["runs"].get<int>()));
+        const auto of_runs = [&](const char* key) { return fmt::format("{}/{}", st[key].get<int>(), v["runs"].get<int>()); };
+        out += row + fmt::format(" {:>11} {:>7}\n", of_runs("never_take_off"), of_runs("never_reach_goal"));
     }
     return out;
 }
@@ -338,8 +341,14 @@ json make_summary(const ExperimentPlan& plan, const std::vector<RunResult>& runs
                              "test world (evaluation.conditions; 'training': the training world), mean over runs"},
               {"statistics", fmt::format("per variant and measure: mean over runs, its {:g}% percentile-bootstrap "
                                          "interval ({} resamples, fixed seed), median; never_take_off: runs whose "
-                                         "test success stays below take_off_threshold in every episode",
+                                         "test success stays below take_off_threshold in every episode; "
+                                         "never_reach_goal: runs whose exploring episodes never reached the goal",
                                          100 * bootstrap.confidence, bootstrap.resamples)},
+              {"exploration", "per run (per_run): first_goal_episode (null: no exploring episode reached the "
+                              "goal), goals, crashes and timeouts of the exploring episodes, and the means over "
+                              "episodes of the Q spread (max - min over actions, mean over the visited states) and "
+                              "of the fraction of visited states with a tied greedy action (diagnostics.csv: per "
+                              "episode; docs/diagnostics.md)"},
               {"paired_vs_baseline", "variant minus baseline over the seeds both ran: mean difference, its "
                                      "bootstrap interval, two-sided Wilcoxon signed-rank p-value (zero differences "
                                      "dropped; exact for up to 50 untied differences, else normal approximation "
@@ -360,7 +369,7 @@ std::string format_summary(const json& summary) {
 std::string summary_csv(const json& summary) {
     std::string out =
         "variant,runs,measure,mean,ci95_lo,ci95_hi,median,never_take_off,baseline,pairs,difference,"
-        "difference_ci95_lo,difference_ci95_hi,wilcoxon_p,wilcoxon_method\n";
+        "difference_ci95_lo,difference_ci95_hi,wilcoxon_p,wilcoxon_method,never_reach_goal\n";
     const auto number = [](const json& x) { return x.is_null() ? std::string() : fmt::format("{}", x.get<double>()); };
     for (const auto& v : summary["variants"]) {
         const json& st = v["statistics"];
@@ -381,7 +390,7 @@ std::string summary_csv(const json& summary) {
             } else {
                 out += ",,,,,,,";
             }
-            out += "\n";
+            out += fmt::format(",{}\n", st["never_reach_goal"].get<int>());
         }
     }
     return out;

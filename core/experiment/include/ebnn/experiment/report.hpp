@@ -3,7 +3,7 @@
 // run_folder.hpp; the summary itself: summary.hpp): the run record
 // (config.resolved.json, versions.json, seeds.json, written first) and the
 // results of all units (episodes.csv, timings.csv, conditions.csv,
-// summary.json, summary.csv). conditions.csv only when some variant has
+// summary.json, summary.csv, diagnostics.csv: diagnostics.hpp). conditions.csv only when some variant has
 // evaluation.conditions. Wall-clock times go to timings.csv alone, so that
 // the other files compare byte for byte. These are output documents; the
 // settings of a run come from its plan.
@@ -41,7 +41,7 @@ void write_run_record(const std::filesystem::path& out_dir, const nlohmann::json
                       const std::vector<std::uint64_t>& seeds, PluginRegistry& registry);
 
 /// episodes.csv, timings.csv, conditions.csv (if any run has conditions),
-/// summary.json and summary.csv.
+/// summary.json, summary.csv and diagnostics.csv.
 void write_results(const std::filesystem::path& out_dir, const ExperimentResult& result);
 
 /// timings.csv: variant,seed,episode,seconds (the wall-clock time of each episode).

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "ebnn/rl/exploration_diagnostics.hpp"
+
 namespace ebnn::experiment {
 
 struct EpisodeRecord {
@@ -15,6 +17,8 @@ struct EpisodeRecord {
     double test_mean_steps = 0.0;
     double mean_alpha = 0.0;
     double seconds = 0.0;  ///< wall time of the episode (explore + replay + evaluation)
+    /// How the exploring episode ended and the Q it acted on (diagnostics.hpp).
+    rl::ExplorationDiagnostics exploration;
 };
 
 /// The final greedy policy of a run tested under one condition (a world).

@@ -8,7 +8,8 @@
 //   runs/<stem>-seed<seed>.csv     one unit's episodes     } a unit's files, complete on their
 //   runs/<stem>-seed<seed>.json    its record (written last) } own: read_unit() reads them back
 //   runs/<stem>-seed<seed>.time.json  its wall-clock times
-//   episodes.csv  conditions.csv  summary.json  summary.csv  timings.csv   (when all units are done)
+//   runs/<stem>-seed<seed>.diagnostics.csv  its exploration diagnostics (diagnostics.hpp)
+//   episodes.csv  conditions.csv  summary.json  summary.csv  timings.csv  diagnostics.csv  (when all units are done)
 //
 // Every file except provenance.json, status.json, timings.csv, the
 // *.time.json files and the "seconds" of summary.json is the same, byte for
