@@ -49,6 +49,34 @@ NearestModel::NearestModel(Index input_dim, Index output_dim, Options options)
 }
 
 void NearestModel::evaluate(ConstVectorRef x, VectorRef y, const double* v, double* out) const {
+    evaluate_memory(x, y, v, out);
+    if (opt_.prior_radius > 0.0) blend_prior(x, y, v, out);
+}
+
+// f = b f_mem + (1 - b) v0 with b = exp(-d_1^2 / r^2), d_1 the scaled
+// distance to the nearest stored point (which evaluate_memory left in the
+// scratch); J^T v = b J_mem^T v + (v . (f_mem - v0)) grad b,
+// grad b = -2 b / r^2 (x - x_1) / scale^2.
+void NearestModel::blend_prior(ConstVectorRef x, VectorRef y, const double* v, double* out) const {
+    const double v0 = opt_.prior_value;
+    if (X_.cols() == 0) {
+        y.setConstant(v0);
+        return;  // the gradient stays 0
+    }
+    const Neighbours& near = scratch.near;
+    const double r2 = opt_.prior_radius * opt_.prior_radius;
+    const double b = std::exp(-near.dist2(0) / r2);
+    if (out) {
+        Eigen::Map<Vector> grad(out, d_);
+        const Eigen::Map<const Vector> vv(v, m_);
+        const double c = vv.dot(y) - v0 * vv.sum();  // v . (f_mem - v0)
+        grad *= b;
+        grad += (c * -2.0 * b / r2) * ((x - X_.col(near.index(0))).array() * inv_scale2_.array()).matrix();
+    }
+    y = b * y + Vector::Constant(m_, (1.0 - b) * v0);
+}
+
+void NearestModel::evaluate_memory(ConstVectorRef x, VectorRef y, const double* v, double* out) const {
     y.setZero();
     Eigen::Map<Vector> grad(out, out ? d_ : 0);
     if (out) grad.setZero();

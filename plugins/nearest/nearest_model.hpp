@@ -16,6 +16,8 @@
 //
 // With K = 1 (or equal weights) the second term vanishes: J = the stored
 // slope, piecewise constant. An empty memory predicts 0 with zero slope.
+// Optionally (Options::prior_radius > 0) predictions are blended towards a
+// prior value away from the memory: optimistic initial values.
 #include <memory>
 #include <string>
 
@@ -35,6 +37,12 @@ struct Options {
     Vector input_scale;  ///< input_dim entries (all 1 when not given)
     SlopeUse slope_use = SlopeUse::alpha_scaled;
     bool report_loss = false;  ///< fit() then also reports its training losses (a pass over the memory)
+    /// > 0: predictions far from the memory tend to prior_value (an
+    /// optimistic initial value): f = b f_mem + (1 - b) prior_value,
+    /// b = exp(-(d_1 / prior_radius)^2), d_1 the scaled distance to the
+    /// nearest stored point; an empty memory predicts prior_value. 0: off.
+    double prior_radius = 0.0;
+    double prior_value = 0.0;  ///< in the units the model is fitted in (Q / q_scale for a Q function)
 };
 
 class NearestModel final : public Approximator {
@@ -60,6 +68,10 @@ public:
 private:
     /// y = f(x); if v is given, out = J(x)^T v as well.
     void evaluate(ConstVectorRef x, VectorRef y, const double* v, double* out) const;
+    /// evaluate() of the memory alone (the k-nearest Taylor blend).
+    void evaluate_memory(ConstVectorRef x, VectorRef y, const double* v, double* out) const;
+    /// Blends evaluate_memory()'s y (and J^T v in out) towards prior_value away from the memory.
+    void blend_prior(ConstVectorRef x, VectorRef y, const double* v, double* out) const;
     void check_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef out) const;
     /// Store a validated memory (the only mutation besides construction).
     void commit(Matrix X, Matrix Y, Matrix S);

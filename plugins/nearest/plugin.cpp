@@ -25,6 +25,8 @@ std::unique_ptr<ebnn::Approximator> create(const ebnn::ApproximatorSpec& spec) {
         for (std::size_t j = 0; j < scale.size(); ++j) o.input_scale[static_cast<ebnn::Index>(j)] = scale[j].get<double>();
         o.slope_use = p.at("slope_use").get<std::string>() == "full" ? SlopeUse::full : SlopeUse::alpha_scaled;
         o.report_loss = p.at("report_loss").get<bool>();
+        o.prior_radius = p.at("prior_radius").get<double>();
+        o.prior_value = p.at("prior_value").get<double>();
     } catch (const nlohmann::json::exception& e) {
         throw ebnn::ConfigError(std::string("nearest parameters: malformed (validate against the schema first): ") +
                                 e.what());

@@ -71,6 +71,14 @@ const std::vector<json>& derivative_configs() {
     return configs;
 }
 
+// derivative_configs() and two with a prior (not exact for linear functions: the prior bends them).
+std::vector<json> derivative_configs_with_prior() {
+    auto configs = derivative_configs();
+    configs.push_back({{"neighbors", 1}, {"prior_radius", 0.3}, {"prior_value", 0.7}});
+    configs.push_back({{"neighbors", 3}, {"prior_radius", 0.2}, {"prior_value", -0.4}, {"input_scale", {0.5, 2.0, 1.0}}});
+    return configs;
+}
+
 }  // namespace
 
 TEST_CASE("nearest: an empty memory predicts zero with zero slope") {
@@ -79,6 +87,26 @@ TEST_CASE("nearest: an empty memory predicts zero with zero slope") {
     const ebnn::Vector x = ebnn::Vector::Constant(3, 0.3);
     CHECK(model->predict(x).isZero(0));
     CHECK(model->jacobian_at(x).isZero(0));
+}
+
+TEST_CASE("nearest: with a prior, predictions tend to prior_value away from the memory") {
+    auto model = make(2, 1, {{"neighbors", 1}, {"prior_radius", 0.1}, {"prior_value", 0.5}});
+    const ebnn::Vector origin = ebnn::Vector::Zero(2);
+    CHECK(model->predict(origin)[0] == 0.5);  // empty memory
+    ebnn::TrainingSet data;
+    data.inputs = ebnn::Matrix::Zero(2, 1);
+    data.targets = ebnn::Matrix::Constant(1, 1, -1.0);
+    model->fit(data);
+    CHECK(model->predict(origin)[0] == -1.0);  // on the stored point: the memory alone
+    const ebnn::Vector one_radius = (ebnn::Vector(2) << 0.1, 0.0).finished();
+    const double b = std::exp(-1.0);
+    CHECK(model->predict(one_radius)[0] == Approx(b * -1.0 + (1 - b) * 0.5));
+    const ebnn::Vector far = (ebnn::Vector(2) << 1.0, 1.0).finished();
+    CHECK(model->predict(far)[0] == Approx(0.5));
+    // Off by default: far from the memory is still the nearest point's value.
+    auto plain = make(2, 1, {{"neighbors", 1}});
+    plain->fit(data);
+    CHECK(plain->predict(far)[0] == -1.0);
 }
 
 TEST_CASE("nearest: Taylor prediction is exact for a linear function given its slopes") {
@@ -150,7 +178,7 @@ TEST_CASE("nearest: slope_use decides how alpha weights the stored slope") {
 TEST_CASE("nearest: jacobian and vjp agree with finite differences away from ties") {
     ebnn::Rng rng(14);
     const ebnn::TrainingSet data = field_data(rng, 3, 2, 60);
-    for (const auto& cfg : derivative_configs()) {
+    for (const auto& cfg : derivative_configs_with_prior()) {
         INFO(cfg.dump());
         auto model = make(3, 2, cfg);
         model->fit(data);
@@ -165,6 +193,7 @@ TEST_CASE("nearest: jacobian and vjp agree with finite differences away from tie
             const ebnn::Vector x = uniform(rng, 3, 1);
             const auto d = sorted_distances(data.inputs, x, scale);
             if (d[k] - d[k - 1] < 1e-3 || d[0] < 1e-3) continue;  // near a tie or on a stored point
+            if (resolved["prior_radius"] > 0 && d[1] - d[0] < 1e-3) continue;  // the prior's nearest point ties
             ++checked;
             const ebnn::Matrix J = model->jacobian_at(x);
             worst_fd = std::max(worst_fd, ebnn::relative_error(J, ebnn::numerical_jacobian(*model, x)));

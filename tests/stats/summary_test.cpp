@@ -6,6 +6,7 @@
 
 #include "ebnn/error.hpp"
 #include "ebnn/experiment/summary.hpp"
+#include "summary_entry.hpp"
 
 using namespace ebnn;
 using namespace ebnn::experiment;
@@ -48,13 +49,7 @@ ExperimentPlan plan_of(std::vector<VariantPlan> variants, json summary_block = j
     return plan;
 }
 
-const json& entry(const json& summary, const std::string& name) {
-    for (const auto& v : summary["variants"])
-        if (v["name"] == name) return v;
-    FAIL("no variant " << name);
-    static const json none;
-    return none;
-}
+const json& entry(const json& summary, const std::string& name) { return test::summary_entry(summary, name); }
 
 }  // namespace
 
@@ -176,4 +171,21 @@ TEST_CASE("the summary counts the runs whose exploring episodes never reached th
     CHECK(v["per_run"][2]["timeouts"] == 2);
     CHECK_THAT(summary_csv(s), Catch::Contains(",wilcoxon_method,never_reach_goal\n"));
     CHECK_THAT(format_summary(s), Catch::Contains("no goal"));
+}
+
+TEST_CASE("the summary separates taking off from learning once off") {
+    const auto plan = plan_of({variant("induction", Policy::induction), variant("ebnn", Policy::lob_star)});
+    // Seed 1: induction never takes off; seeds 2-4: both do, ebnn 0.1 better.
+    const std::vector<RunResult> runs{run("induction", 1, 0.0), run("induction", 2, 0.5), run("induction", 3, 0.6),
+                                      run("induction", 4, 0.7), run("ebnn", 1, 0.8),      run("ebnn", 2, 0.6),
+                                      run("ebnn", 3, 0.7),      run("ebnn", 4, 0.8)};
+    const json s = make_summary(plan, runs, 1.0, 1);
+    const json& off = entry(s, "induction")["statistics"]["runs_that_take_off"];
+    CHECK(off["runs"] == 3);
+    CHECK(off["mean_test_success"]["mean"].get<double>() == Approx(0.6));
+    const json& both = entry(s, "ebnn")["paired_vs_baseline"]["both_take_off"];
+    CHECK(both["pairs"] == 3);
+    CHECK(both["mean_test_success"]["difference"].get<double>() == Approx(0.1));
+    CHECK(entry(s, "ebnn")["paired_vs_baseline"]["mean_test_success"]["difference"].get<double>() == Approx(0.275));
+    CHECK_THAT(format_summary(s), Catch::Contains("runs that take off only"));
 }

@@ -104,6 +104,23 @@ std::vector<double> measure_of(const json& per_run, const char* measure) {
 
 json interval_json(const Interval& i) { return json::array({i.lo, i.hi}); }
 
+// {"mean", "ci95"} of `values`, nulls when there are none.
+json mean_and_interval(const std::vector<double>& values) {
+    if (values.empty()) return {{"mean", nullptr}, {"ci95", nullptr}};
+    return {{"mean", mean(values)}, {"ci95", interval_json(bootstrap_mean_interval(values))}};
+}
+
+// The compared measures over the runs that take off alone: how well a
+// variant learns once off, apart from whether it takes off at all.
+json taking_off_statistics(const json& per_run) {
+    json off = json::array();
+    for (const auto& r : per_run)
+        if (r["takes_off"].get<bool>()) off.push_back(r);
+    json out = {{"runs", off.size()}};
+    for (const char* measure : kComparedMeasures) out[measure] = mean_and_interval(measure_of(off, measure));
+    return out;
+}
+
 // Mean, bootstrap interval and median of each compared measure, and the
 // runs that never take off.
 json variant_statistics(const json& per_run) {
@@ -121,6 +138,28 @@ json variant_statistics(const json& per_run) {
                         {"ci95", interval_json(bootstrap_mean_interval(values))},
                         {"median", median(values)}};
     }
+    out["runs_that_take_off"] = taking_off_statistics(per_run);
+    return out;
+}
+
+// Per compared measure: the mean of variant - baseline over `pairs`, its
+// bootstrap interval and the Wilcoxon signed-rank test.
+json paired_differences(const std::vector<std::pair<const json*, const json*>>& pairs) {
+    json out = json::object();
+    for (const char* measure : kComparedMeasures) {
+        std::vector<double> d;
+        for (const auto& [r, b] : pairs) d.push_back((*r)[measure].get<double>() - (*b)[measure].get<double>());
+        if (d.empty()) {
+            out[measure] = {{"difference", nullptr}, {"ci95", nullptr}, {"wilcoxon_p", nullptr}};
+            continue;
+        }
+        const WilcoxonResult w = wilcoxon_signed_rank(d);
+        out[measure] = {{"difference", mean(d)},
+                        {"ci95", interval_json(bootstrap_mean_interval(d))},
+                        {"wilcoxon_p", w.p_value},
+                        {"wilcoxon_method", to_string(w.method)},
+                        {"wilcoxon_n", w.n}};
+    }
     return out;
 }
 
@@ -136,20 +175,13 @@ json paired_comparison(const json& variant, const json& baseline) {
                 break;
             }
     json out = {{"baseline", baseline["name"]}, {"pairs", pairs.size()}};
-    for (const char* measure : kComparedMeasures) {
-        std::vector<double> d;
-        for (const auto& [r, b] : pairs) d.push_back((*r)[measure].get<double>() - (*b)[measure].get<double>());
-        if (d.empty()) {
-            out[measure] = {{"difference", nullptr}, {"ci95", nullptr}, {"wilcoxon_p", nullptr}};
-            continue;
-        }
-        const WilcoxonResult w = wilcoxon_signed_rank(d);
-        out[measure] = {{"difference", mean(d)},
-                        {"ci95", interval_json(bootstrap_mean_interval(d))},
-                        {"wilcoxon_p", w.p_value},
-                        {"wilcoxon_method", to_string(w.method)},
-                        {"wilcoxon_n", w.n}};
-    }
+    out.update(paired_differences(pairs));
+    // The same over the seeds where both take off: learning faster once off.
+    std::vector<std::pair<const json*, const json*>> both;
+    for (const auto& [r, b] : pairs)
+        if ((*r)["takes_off"].get<bool>() && (*b)["takes_off"].get<bool>()) both.emplace_back(r, b);
+    out["both_take_off"] = paired_differences(both);
+    out["both_take_off"]["pairs"] = both.size();
     return out;
 }
 
@@ -311,6 +343,34 @@ std::string comparisons_table(const json& summary) {
     return out;
 }
 
+// The compared measures over the runs that take off, and the paired
+// differences over the seeds where both variant and baseline take off.
+std::string take_off_table(const json& summary) {
+    if (!summary["variants"].is_array() || summary["variants"].empty() ||
+        !summary["variants"][0].contains("statistics"))
+        return "";
+    const std::size_t width = name_width(summary);
+    std::string out =
+        "runs that take off only: mean [95% bootstrap interval]; diff: variant - baseline over the seeds where both "
+        "take off, Wilcoxon p\n";
+    out += fmt::format("  {:<{}} {:>4} {:>22} {:>22} {:>5} {:>24} {:>8}\n", "variant", width, "runs",
+                       "final success", "mean success", "pairs", "mean success diff", "p");
+    for (const auto& v : summary["variants"]) {
+        const json& off = v["statistics"]["runs_that_take_off"];
+        std::string row = fmt::format("  {:<{}} {:>4}", v["name"].get<std::string>(), width, off["runs"].get<int>());
+        for (const char* measure : kComparedMeasures)
+            row += fmt::format(" {:>22}", with_interval(off[measure]["mean"], off[measure]["ci95"]));
+        if (v.contains("paired_vs_baseline")) {
+            const json& both = v["paired_vs_baseline"]["both_take_off"];
+            const json& m = both["mean_test_success"];
+            row += fmt::format(" {:>5} {:>24} {:>8}", both["pairs"].get<int>(), with_interval(m["difference"], m["ci95"]),
+                               p_value_text(m));
+        }
+        out += row + "\n";
+    }
+    return out;
+}
+
 std::string warnings_text(const json& summary) {
     std::string out;
     for (const auto& w : summary.value("warnings", json::array())) out += "warning: " + w.get<std::string>() + "\n";
@@ -349,6 +409,9 @@ json make_summary(const ExperimentPlan& plan, const std::vector<RunResult>& runs
                               "episodes of the Q spread (max - min over actions, mean over the visited states) and "
                               "of the fraction of visited states with a tied greedy action (diagnostics.csv: per "
                               "episode; docs/diagnostics.md)"},
+              {"runs_that_take_off", "statistics.runs_that_take_off: the compared measures over the runs that "
+                                     "take off alone (mean, bootstrap interval); paired_vs_baseline.both_take_off: "
+                                     "the paired differences over the seeds where variant and baseline both take off"},
               {"paired_vs_baseline", "variant minus baseline over the seeds both ran: mean difference, its "
                                      "bootstrap interval, two-sided Wilcoxon signed-rank p-value (zero differences "
                                      "dropped; exact for up to 50 untied differences, else normal approximation "
@@ -363,7 +426,7 @@ json make_summary(const ExperimentPlan& plan, const std::vector<RunResult>& runs
 
 std::string format_summary(const json& summary) {
     return variants_table(summary) + statistics_table(summary) + comparisons_table(summary) +
-           conditions_table(summary) + warnings_text(summary);
+           take_off_table(summary) + conditions_table(summary) + warnings_text(summary);
 }
 
 std::string summary_csv(const json& summary) {
