@@ -1,12 +1,13 @@
 // The shipped best-tuned induction baseline (examples/paper/configs/
-// fig13-tuned-baseline.json) keeps what it was tuned for: it takes off where
-// the paper-style induction does not. Both induction variants of the shipped
-// config, 30 episodes, 30 seeds used neither for tuning (1-30) nor for the
-// report (31-60). Measured (never take off within 30 episodes, of 30 runs,
-// paper-style vs tuned): seeds 101-130 4 vs 0, 201-230 9 vs 0, 301-330 8 vs 0,
-// 401-430 4 vs 0, 501-530 5 vs 0. Over 30 episodes the mean test success is
-// not reliably higher (the tuned schedule explores at random first), so it is
-// not asserted here; over 100 episodes it is (examples/paper/README.md).
+// fig13-tuned-baseline.json: the paper's induction with the nearest plugin's
+// optimistic prior) keeps what it was tuned for. Both induction variants of
+// the shipped config, 30 episodes, 30 seeds used neither for tuning (1-30)
+// nor for the report (31-60), paired. Measured (mean test success over the
+// 30 episodes, paper-style minus tuned [95% interval]; never take off,
+// paper-style vs tuned, of 30): seeds 101-130 -0.212 [-0.301, -0.124], 4 vs 0;
+// 201-230 -0.201 [-0.290, -0.114], 9 vs 0; 301-330 -0.192 [-0.301, -0.077],
+// 8 vs 0; 401-430 -0.132 [-0.220, -0.048], 4 vs 0; 501-530 -0.186
+// [-0.282, -0.090], 5 vs 0.
 #include <catch2/catch.hpp>
 
 #include <fstream>
@@ -20,7 +21,7 @@
 using namespace ebnn;
 using nlohmann::json;
 
-TEST_CASE("the shipped tuned induction baseline takes off where the paper-style induction does not") {
+TEST_CASE("the shipped tuned induction baseline takes off where the paper-style induction does not, and learns faster") {
     json config;
     std::ifstream(std::filesystem::path(EBNN_SOURCE_DIR) / "examples/paper/configs/fig13-tuned-baseline.json") >> config;
     json inductions = json::array();
@@ -43,4 +44,9 @@ TEST_CASE("the shipped tuned induction baseline takes off where the paper-style 
     WARN("never take off in 30 episodes, of 30 runs: paper-style " << paper_grounded << ", tuned " << tuned_grounded);
     CHECK(tuned_grounded <= 1);
     CHECK(paper_grounded >= tuned_grounded + 3);
+    // The baseline of the shipped config is the tuned induction: paper-style minus tuned.
+    const json& diff = test::summary_entry(result.summary, "induction")["paired_vs_baseline"]["mean_test_success"];
+    WARN("mean test success, paper-style - tuned: " << diff["difference"] << " " << diff["ci95"]);
+    CHECK(diff["difference"].get<double>() < -0.08);
+    CHECK(diff["ci95"][1].get<double>() < 0.0);
 }
