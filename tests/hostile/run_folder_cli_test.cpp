@@ -84,7 +84,7 @@ TEST_CASE("kill -9 during a run, then --resume: finished units are kept and the 
     std::size_t untouched = 0;
     for (const auto& [name, text] : before) untouched += after.at(name) == text;
     CHECK(untouched == before.size());
-    CHECK(before.size() == 2 * 3);
+    CHECK(before.size() == 2 * 4);  // per unit: episodes, record, times, exploration diagnostics
     CHECK(result_files(dir / "cut") == result_files(dir / "whole"));
     CHECK(json::parse(read_file(dir / "cut" / "status.json"))["state"] == "complete");
 }
