@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "ebnn/arbitration.hpp"
+#include "ebnn/experiment/diagnostics.hpp"
 #include "ebnn/experiment/statistics.hpp"
 
 namespace ebnn::experiment {
@@ -38,6 +39,7 @@ json run_summary(const RunResult& r, double take_off_threshold) {
             {"domain_theory_rms", r.domain_theory_rms >= 0 ? json(r.domain_theory_rms) : json()},
             {"domain_theory", r.domain_theory_dir},
             {"seconds", r.seconds}};
+    out.update(run_diagnostics(r));
     if (!r.conditions.empty()) {
         json conditions = json::array();
         for (const auto& c : r.conditions)
@@ -102,12 +104,30 @@ std::vector<double> measure_of(const json& per_run, const char* measure) {
 
 json interval_json(const Interval& i) { return json::array({i.lo, i.hi}); }
 
+// {"mean", "ci95"} of `values`, nulls when there are none.
+json mean_and_interval(const std::vector<double>& values) {
+    if (values.empty()) return {{"mean", nullptr}, {"ci95", nullptr}};
+    return {{"mean", mean(values)}, {"ci95", interval_json(bootstrap_mean_interval(values))}};
+}
+
+// The compared measures over the runs that take off alone: how well a
+// variant learns once off, apart from whether it takes off at all.
+json taking_off_statistics(const json& per_run) {
+    json off = json::array();
+    for (const auto& r : per_run)
+        if (r["takes_off"].get<bool>()) off.push_back(r);
+    json out = {{"runs", off.size()}};
+    for (const char* measure : kComparedMeasures) out[measure] = mean_and_interval(measure_of(off, measure));
+    return out;
+}
+
 // Mean, bootstrap interval and median of each compared measure, and the
 // runs that never take off.
 json variant_statistics(const json& per_run) {
-    int grounded = 0;
+    int grounded = 0, no_goal = 0;
     for (const auto& r : per_run) grounded += r["takes_off"].get<bool>() ? 0 : 1;
-    json out = {{"never_take_off", grounded}};
+    for (const auto& r : per_run) no_goal += r["first_goal_episode"].is_null() ? 1 : 0;
+    json out = {{"never_take_off", grounded}, {"never_reach_goal", no_goal}};
     for (const char* measure : kComparedMeasures) {
         const auto values = measure_of(per_run, measure);
         if (values.empty()) {
@@ -117,6 +137,28 @@ json variant_statistics(const json& per_run) {
         out[measure] = {{"mean", mean(values)},
                         {"ci95", interval_json(bootstrap_mean_interval(values))},
                         {"median", median(values)}};
+    }
+    out["runs_that_take_off"] = taking_off_statistics(per_run);
+    return out;
+}
+
+// Per compared measure: the mean of variant - baseline over `pairs`, its
+// bootstrap interval and the Wilcoxon signed-rank test.
+json paired_differences(const std::vector<std::pair<const json*, const json*>>& pairs) {
+    json out = json::object();
+    for (const char* measure : kComparedMeasures) {
+        std::vector<double> d;
+        for (const auto& [r, b] : pairs) d.push_back((*r)[measure].get<double>() - (*b)[measure].get<double>());
+        if (d.empty()) {
+            out[measure] = {{"difference", nullptr}, {"ci95", nullptr}, {"wilcoxon_p", nullptr}};
+            continue;
+        }
+        const WilcoxonResult w = wilcoxon_signed_rank(d);
+        out[measure] = {{"difference", mean(d)},
+                        {"ci95", interval_json(bootstrap_mean_interval(d))},
+                        {"wilcoxon_p", w.p_value},
+                        {"wilcoxon_method", to_string(w.method)},
+                        {"wilcoxon_n", w.n}};
     }
     return out;
 }
@@ -133,20 +175,13 @@ json paired_comparison(const json& variant, const json& baseline) {
                 break;
             }
     json out = {{"baseline", baseline["name"]}, {"pairs", pairs.size()}};
-    for (const char* measure : kComparedMeasures) {
-        std::vector<double> d;
-        for (const auto& [r, b] : pairs) d.push_back((*r)[measure].get<double>() - (*b)[measure].get<double>());
-        if (d.empty()) {
-            out[measure] = {{"difference", nullptr}, {"ci95", nullptr}, {"wilcoxon_p", nullptr}};
-            continue;
-        }
-        const WilcoxonResult w = wilcoxon_signed_rank(d);
-        out[measure] = {{"difference", mean(d)},
-                        {"ci95", interval_json(bootstrap_mean_interval(d))},
-                        {"wilcoxon_p", w.p_value},
-                        {"wilcoxon_method", to_string(w.method)},
-                        {"wilcoxon_n", w.n}};
-    }
+    out.update(paired_differences(pairs));
+    // The same over the seeds where both take off: learning faster once off.
+    std::vector<std::pair<const json*, const json*>> both;
+    for (const auto& [r, b] : pairs)
+        if ((*r)["takes_off"].get<bool>() && (*b)["takes_off"].get<bool>()) both.emplace_back(r, b);
+    out["both_take_off"] = paired_differences(both);
+    out["both_take_off"]["pairs"] = both.size();
     return out;
 }
 
@@ -264,10 +299,10 @@ std::string statistics_table(const json& summary) {
     const std::size_t width = name_width(summary);
     std::string out = fmt::format(
         "statistics over runs: mean [95% bootstrap interval], median; no take-off: runs with test success below "
-        "{:.2f} in every episode\n",
+        "{:.2f} in every episode; no goal: runs whose exploring episodes never reached the goal\n",
         summary.value("take_off_threshold", 0.1));
-    out += fmt::format("  {:<{}} {:>22} {:>7} {:>22} {:>7} {:>11}\n", "variant", width, "final success", "median",
-                       "mean success", "median", "no take-off");
+    out += fmt::format("  {:<{}} {:>22} {:>7} {:>22} {:>7} {:>11} {:>7}\n", "variant", width, "final success",
+                       "median", "mean success", "median", "no take-off", "no goal");
     for (const auto& v : summary["variants"]) {
         const json& st = v["statistics"];
         std::string row = fmt::format("  {:<{}}", v["name"].get<std::string>(), width);
@@ -276,8 +311,8 @@ std::string statistics_table(const json& summary) {
             row += fmt::format(" {:>22} {:>7}", with_interval(m["mean"], m["ci95"]),
                                m["median"].is_null() ? "-" : fmt::format("{:.3f}", m["median"].get<double>()));
         }
-        out += row + fmt::format(" {:>11}\n", fmt::format("{}/{}", st["never_take_off"].get<int>(),
-                                                            v["runs"].get<int>()));
+        const auto of_runs = [&](const char* key) { return fmt::format("{}/{}", st[key].get<int>(), v["runs"].get<int>()); };
+        out += row + fmt::format(" {:>11} {:>7}\n", of_runs("never_take_off"), of_runs("never_reach_goal"));
     }
     return out;
 }
@@ -303,6 +338,34 @@ std::string comparisons_table(const json& summary) {
         for (const char* measure : kComparedMeasures)
             row += fmt::format(" {:>24} {:>8}", with_interval(c[measure]["difference"], c[measure]["ci95"]),
                                p_value_text(c[measure]));
+        out += row + "\n";
+    }
+    return out;
+}
+
+// The compared measures over the runs that take off, and the paired
+// differences over the seeds where both variant and baseline take off.
+std::string take_off_table(const json& summary) {
+    if (!summary["variants"].is_array() || summary["variants"].empty() ||
+        !summary["variants"][0].contains("statistics"))
+        return "";
+    const std::size_t width = name_width(summary);
+    std::string out =
+        "runs that take off only: mean [95% bootstrap interval]; diff: variant - baseline over the seeds where both "
+        "take off, Wilcoxon p\n";
+    out += fmt::format("  {:<{}} {:>4} {:>22} {:>22} {:>5} {:>24} {:>8}\n", "variant", width, "runs",
+                       "final success", "mean success", "pairs", "mean success diff", "p");
+    for (const auto& v : summary["variants"]) {
+        const json& off = v["statistics"]["runs_that_take_off"];
+        std::string row = fmt::format("  {:<{}} {:>4}", v["name"].get<std::string>(), width, off["runs"].get<int>());
+        for (const char* measure : kComparedMeasures)
+            row += fmt::format(" {:>22}", with_interval(off[measure]["mean"], off[measure]["ci95"]));
+        if (v.contains("paired_vs_baseline")) {
+            const json& both = v["paired_vs_baseline"]["both_take_off"];
+            const json& m = both["mean_test_success"];
+            row += fmt::format(" {:>5} {:>24} {:>8}", both["pairs"].get<int>(), with_interval(m["difference"], m["ci95"]),
+                               p_value_text(m));
+        }
         out += row + "\n";
     }
     return out;
@@ -338,8 +401,17 @@ json make_summary(const ExperimentPlan& plan, const std::vector<RunResult>& runs
                              "test world (evaluation.conditions; 'training': the training world), mean over runs"},
               {"statistics", fmt::format("per variant and measure: mean over runs, its {:g}% percentile-bootstrap "
                                          "interval ({} resamples, fixed seed), median; never_take_off: runs whose "
-                                         "test success stays below take_off_threshold in every episode",
+                                         "test success stays below take_off_threshold in every episode; "
+                                         "never_reach_goal: runs whose exploring episodes never reached the goal",
                                          100 * bootstrap.confidence, bootstrap.resamples)},
+              {"exploration", "per run (per_run): first_goal_episode (null: no exploring episode reached the "
+                              "goal), goals, crashes and timeouts of the exploring episodes, and the means over "
+                              "episodes of the Q spread (max - min over actions, mean over the visited states) and "
+                              "of the fraction of visited states with a tied greedy action (diagnostics.csv: per "
+                              "episode; docs/diagnostics.md)"},
+              {"runs_that_take_off", "statistics.runs_that_take_off: the compared measures over the runs that "
+                                     "take off alone (mean, bootstrap interval); paired_vs_baseline.both_take_off: "
+                                     "the paired differences over the seeds where variant and baseline both take off"},
               {"paired_vs_baseline", "variant minus baseline over the seeds both ran: mean difference, its "
                                      "bootstrap interval, two-sided Wilcoxon signed-rank p-value (zero differences "
                                      "dropped; exact for up to 50 untied differences, else normal approximation "
@@ -354,13 +426,13 @@ json make_summary(const ExperimentPlan& plan, const std::vector<RunResult>& runs
 
 std::string format_summary(const json& summary) {
     return variants_table(summary) + statistics_table(summary) + comparisons_table(summary) +
-           conditions_table(summary) + warnings_text(summary);
+           take_off_table(summary) + conditions_table(summary) + warnings_text(summary);
 }
 
 std::string summary_csv(const json& summary) {
     std::string out =
         "variant,runs,measure,mean,ci95_lo,ci95_hi,median,never_take_off,baseline,pairs,difference,"
-        "difference_ci95_lo,difference_ci95_hi,wilcoxon_p,wilcoxon_method\n";
+        "difference_ci95_lo,difference_ci95_hi,wilcoxon_p,wilcoxon_method,never_reach_goal\n";
     const auto number = [](const json& x) { return x.is_null() ? std::string() : fmt::format("{}", x.get<double>()); };
     for (const auto& v : summary["variants"]) {
         const json& st = v["statistics"];
@@ -381,7 +453,7 @@ std::string summary_csv(const json& summary) {
             } else {
                 out += ",,,,,,,";
             }
-            out += "\n";
+            out += fmt::format(",{}\n", st["never_reach_goal"].get<int>());
         }
     }
     return out;
