@@ -1,5 +1,5 @@
 ebnn_add_plugin(NAME simworld
-  SOURCES plugin.cpp params.cpp simworld.cpp
+  SOURCES plugin.cpp params.cpp simworld.cpp derivatives.cpp
   SCHEMA simworld.schema.json)
 
 # simworld-probe: success rate and episode length of a random and a

@@ -74,39 +74,44 @@ Vector SimWorld::reset(std::uint64_t seed) {
 
 Info SimWorld::reset_info() const { return pose_info(); }
 
-StepResult SimWorld::step(int action) {
-    if (done_) throw Error("simworld: step() called on a finished episode; call reset() first");
-    if (action < 0 || action >= action_count())
-        throw DimensionError("simworld: action " + std::to_string(action) + " is out of range [0, " +
-                             std::to_string(action_count()) + ")");
+SimWorld::Move SimWorld::move(const Pose& from_pose, int action) const {
     const auto& p = params_;
-    pose_.heading = wrap_angle(pose_.heading + p.turn_angles[static_cast<std::size_t>(action)]);
-    const Vec2 from{pose_.x, pose_.y};
-    const Vec2 d{p.step_length * std::cos(pose_.heading), p.step_length * std::sin(pose_.heading)};
+    Move m;
+    m.pose.heading = wrap_angle(from_pose.heading + p.turn_angles[static_cast<std::size_t>(action)]);
+    const Vec2 from{from_pose.x, from_pose.y};
+    const Vec2 d{p.step_length * std::cos(m.pose.heading), p.step_length * std::sin(m.pose.heading)};
 
     const double r = p.robot_radius, L = p.arena_size;
     const double t_goal = first_disc_hit(from, d, p.goal_center, p.goal_radius);
     const double t_crash = std::min({first_disc_hit(from, d, p.obstacle_center, p.obstacle_radius + r),
                                      first_exit_1d(from.x, d.x, r, L - r),
                                      first_exit_1d(from.y, d.y, r, L - r)});
-    StepResult result;
-    const char* event = nullptr;
     double t = 1.0;
     if (t_goal < t_crash) {  // a tie counts as a collision
         t = t_goal;
-        result.reward = 100.0;
-        result.terminated = true;
-        event = "goal";
+        m.reward = 100.0;
+        m.event = "goal";
     } else if (t_crash != kNoHit) {
         t = t_crash;
-        result.reward = -100.0;
-        result.terminated = true;
-        event = "collision";
+        m.reward = -100.0;
+        m.event = "collision";
     }
-    pose_.x = from.x + t * d.x;
-    pose_.y = from.y + t * d.y;
+    m.pose.x = from.x + t * d.x;
+    m.pose.y = from.y + t * d.y;
+    return m;
+}
+
+StepResult SimWorld::step(int action) {
+    if (done_) throw Error("simworld: step() called on a finished episode; call reset() first");
+    check_action(action);
+    const Move m = move(pose_, action);
+    pose_ = m.pose;
+    StepResult result;
+    result.reward = m.reward;
+    result.terminated = m.event != nullptr;
+    const char* event = m.event;
     ++steps_;
-    if (!result.terminated && steps_ >= p.max_steps) {
+    if (!result.terminated && steps_ >= params_.max_steps) {
         result.truncated = true;
         event = "timeout";
     }
@@ -115,6 +120,12 @@ StepResult SimWorld::step(int action) {
     result.info = pose_info();
     if (event) result.info["event"] = event;
     return result;
+}
+
+void SimWorld::check_action(int action) const {
+    if (action < 0 || action >= action_count())
+        throw DimensionError("simworld: action " + std::to_string(action) + " is out of range [0, " +
+                             std::to_string(action_count()) + ")");
 }
 
 }  // namespace ebnn::simworld

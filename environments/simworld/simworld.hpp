@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ebnn/environment.hpp"
+#include "ebnn/transition_derivatives.hpp"
 #include "geometry.hpp"
 
 namespace ebnn::simworld {
@@ -47,7 +48,9 @@ struct Pose {
     double x = 0.0, y = 0.0, heading = 0.0;  ///< heading in radians, (-pi, pi]
 };
 
-class SimWorld final : public Environment {
+/// SimWorld also offers its true transition derivatives
+/// (ebnn/transition_derivatives.hpp; derivatives.cpp says how).
+class SimWorld final : public Environment, public DifferentiableEnvironment {
 public:
     explicit SimWorld(Params params);
 
@@ -56,6 +59,7 @@ public:
     Vector reset(std::uint64_t seed) override;
     Info reset_info() const override;
     StepResult step(int action) override;
+    TransitionDerivatives transition_derivatives(int action) const override;
 
     const Params& params() const { return params_; }
     const Pose& pose() const { return pose_; }
@@ -64,8 +68,18 @@ public:
     /// Whether the body at (x, y) touches the obstacle or a wall.
     bool collides(double x, double y) const;
 
+    /// Where step(action) from `from` ends (a pure function of the pose):
+    /// the pose, the reward, and "goal" / "collision" when it terminates.
+    struct Move {
+        Pose pose;
+        double reward = 0.0;
+        const char* event = nullptr;
+    };
+    Move move(const Pose& from, int action) const;
+
 private:
     Info pose_info() const;
+    void check_action(int action) const;
 
     Params params_;
     Pose pose_;
