@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "ebnn/error.hpp"
+#include "ebnn/oracle_arbitration.hpp"
 
 namespace ebnn {
 
@@ -37,6 +38,8 @@ std::unique_ptr<ArbitrationPolicy> make_arbitration(const ArbitrationSettings& s
             case ArbitrationSettings::Policy::lob_star: return std::make_unique<LobStar>(settings.delta_max);
             case ArbitrationSettings::Policy::static_alpha: return std::make_unique<StaticAlpha>(settings.alpha);
             case ArbitrationSettings::Policy::induction: return std::make_unique<PureInduction>();
+            case ArbitrationSettings::Policy::oracle:
+                return std::make_unique<OracleArbitration>(settings.slope_error_max);
         }
     } catch (const ConfigError& e) {
         if (std::string_view(e.what()).starts_with(context)) throw;

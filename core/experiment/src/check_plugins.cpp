@@ -3,6 +3,7 @@
 #include "config_stages.hpp"
 #include "ebnn/error.hpp"
 #include "ebnn/registry.hpp"
+#include "ebnn/transition_derivatives.hpp"
 
 namespace ebnn::experiment::stages {
 
@@ -35,6 +36,14 @@ void check_environment(ExperimentPlan& plan, MergedConfig& merged, PluginRegistr
                              std::to_string(plan.observation_dim) + " observations and " +
                              std::to_string(plan.action_count) +
                              " actions; Q-learning needs at least one of each");
+    // The slope oracle (diagnostics, oracle arbitration) needs the environment's true derivatives.
+    if (transition_derivatives_of(*probe)) return;
+    const std::string none = "environment '" + env.plugin + "' offers no true transition derivatives";
+    if (merged.base["diagnostics"]["slopes"].get<bool>())
+        throw ConfigError(plan.label + ": /diagnostics/slopes: " + none + ", which slope diagnostics need");
+    for (const auto& v : merged.variants)
+        if (v.config["arbitration"]["policy"] == "oracle")
+            throw ConfigError(v.at("arbitration") + "/policy: " + none + ", which the oracle needs");
 }
 
 void check_q_function(VariantPlan& plan, MergedVariant& variant, PluginRegistry& registry) {

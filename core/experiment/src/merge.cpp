@@ -108,6 +108,8 @@ void read_experiment_settings(ExperimentPlan& plan, const json& base) {
             checked_count<std::int64_t>(base["seeds"][i], plan.label + ": /seeds/" + std::to_string(i))));
     plan.threads = checked_count<int>(base["threads"], plan.label + ": /threads");
     plan.cache_dir = base["domain_theory"]["cache_dir"].get<std::string>();
+    plan.diagnostics.slopes = base["diagnostics"]["slopes"].get<bool>();
+    plan.diagnostics.every = checked_count<int>(base["diagnostics"]["every"], plan.label + ": /diagnostics/every");
 }
 
 }  // namespace ebnn::experiment::stages

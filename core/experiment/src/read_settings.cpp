@@ -32,9 +32,13 @@ ArbitrationSettings arbitration_settings(const json& b) {
     using Policy = ArbitrationSettings::Policy;
     const auto policy = b.at("policy").get<std::string>();
     ArbitrationSettings s;
-    s.policy = policy == "static" ? Policy::static_alpha : policy == "induction" ? Policy::induction : Policy::lob_star;
+    s.policy = policy == "static"      ? Policy::static_alpha
+               : policy == "induction" ? Policy::induction
+               : policy == "oracle"    ? Policy::oracle
+                                       : Policy::lob_star;
     s.delta_max = b.at("delta_max").get<double>();
     s.alpha = b.at("alpha").get<double>();
+    s.slope_error_max = b.at("slope_error_max").get<double>();
     return s;
 }
 

@@ -14,6 +14,7 @@
 #include "ebnn/error.hpp"
 #include "ebnn/experiment/domain_theory_store.hpp"
 #include "ebnn/experiment/run_folder.hpp"
+#include "ebnn/experiment/slope_diagnostics.hpp"
 #include "ebnn/experiment/thread_scheduler.hpp"
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
@@ -40,6 +41,7 @@ struct BuiltRun {
     std::unique_ptr<ArbitrationPolicy> arbitration;
     std::unique_ptr<rl::Learner> learner;
     std::vector<std::uint64_t> test_starts;
+    std::shared_ptr<SlopeTable> slopes;  ///< diagnostics: the learner's slope records
 };
 
 rl::QFunction build_q_function(const ExperimentPlan& plan, const VariantPlan& variant, std::uint64_t seed,
@@ -93,6 +95,11 @@ void build_run(BuiltRun& run, const ExperimentPlan& plan, const VariantPlan& var
     run.arbitration = make_arbitration(variant.arbitration, variant.arbitration_at);
     run.learner = std::make_unique<rl::Learner>(*run.env, std::move(q), std::move(models), *run.arbitration,
                                                 variant.learner, derive_seed(seed, "exploration"));
+    if (plan.diagnostics.slopes && variant.uses_domain_theory()) {
+        run.slopes = std::make_shared<SlopeTable>();
+        run.learner->observe_slopes([table = run.slopes](const rl::SlopeRecord& r) { table->add(r); },
+                                    plan.diagnostics.every);
+    }
     run.test_starts = test_starts(variant.evaluation.test_starts, seed);
 }
 
@@ -208,6 +215,7 @@ RunResult run_single(const ExperimentPlan& plan, const VariantPlan& variant, std
     build_run(run, plan, variant, seed, registry, cache, result, on_message);
     train(run, variant, seed, result, on_episode);
     test_conditions(run, variant, registry, result);
+    result.slopes = run.slopes;
     result.seconds = seconds_since(t_run);
     return result;
 }
@@ -273,7 +281,9 @@ ExperimentResult run_experiment(const ExperimentPlan& plan, PluginRegistry& regi
                     options.progress(r, rec, unit.variant->episodes);
                 },
                 message);
+            if (write && result.slopes) write_slope_diagnostics(folder.work, unit, *result.slopes);
             if (write) write_unit(folder.work, unit, result);
+            result.slopes.reset();  // the records are written: free them
             std::lock_guard lock(mutex);
             ++done;
             if (write && scheduler.leader()) write_status(folder.work, kRunning, units);
@@ -297,6 +307,7 @@ ExperimentResult run_experiment(const ExperimentPlan& plan, PluginRegistry& regi
     out.summary = make_summary(plan, out.runs, seconds_since(t0), threads);
     if (write) {
         write_results(folder.work, out);
+        if (plan.diagnostics.slopes) write_slope_correlation_summary(folder.work, units);
         write_status(folder.work, kComplete, units);
         publish_run_folder(folder);
     }

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "ebnn/error.hpp"
+#include "ebnn/rl/true_slopes.hpp"
 
 namespace ebnn::rl {
 
@@ -74,6 +75,23 @@ Learner::Learner(Environment& env, QFunction q, std::shared_ptr<const ActionMode
     if (settings_.max_steps < 1) throw ConfigError("max_steps must be at least 1");
     q_.set_bounds(settings_.q_min, settings_.q_max);
     use_slopes_ = models_ != nullptr && q_.supports_slopes();
+    derivatives_ = transition_derivatives_of(env_);
+    if (use_slopes_ && arbitration_.needs_true_slope_error()) {
+        if (!derivatives_)
+            throw ConfigError("arbitration " + arbitration_.describe() +
+                              " needs an environment that offers its true transition derivatives; this one does not");
+        record_truth_ = true;
+    }
+}
+
+void Learner::observe_slopes(SlopeObserver observer, int every) {
+    if (!derivatives_)
+        throw ConfigError("slope diagnostics need an environment that offers its true transition derivatives; "
+                          "this one does not");
+    if (every < 1) throw ConfigError("slope diagnostics: every must be at least 1");
+    slope_observer_ = std::move(observer);
+    observe_every_ = every;
+    record_truth_ = use_slopes_;
 }
 
 EpisodeOutcome Learner::explore(std::uint64_t seed) {
@@ -88,6 +106,7 @@ EpisodeOutcome Learner::explore(std::uint64_t seed) {
     for (int step = 0; step < settings_.max_steps; ++step) {
         q_.values(states.back(), values);
         const int a = exploration_.choose(values.col(0));
+        if (record_truth_) ep.true_derivatives.push_back(derivatives_->transition_derivatives(a));
         StepResult r = env_.step(a);
         check_observation(r.observation, n);
         ep.actions.push_back(a);
@@ -128,16 +147,23 @@ ReplayStats Learner::replay() {
     std::vector<Index> filled(static_cast<std::size_t>(A), 0);
     ReplayStats stats;
     double alpha_sum = 0.0;
+    ++replays_;
+    const bool oracle = record_truth_ && arbitration_.needs_true_slope_error();
+    const bool observe = record_truth_ && slope_observer_ && replays_ % observe_every_ == 0;
+    SlopeRecord record;
+    record.replay = replays_;
     // Targets use the Q of the previous fit throughout (all computed before any refit).
-    for (const auto& ep : episodes_) {
+    for (std::size_t e = 0; e < episodes_.size(); ++e) {
+        const Episode& ep = episodes_[e];
         const Matrix values = episode_q_values(ep, q_);
         const Vector y = td_targets(ep, values, settings_.td);
-        Matrix g;
+        Matrix g, g_true;
         Vector delta;
         if (use_slopes_) {
             g = td_slopes(ep, values, q_, *models_, settings_.td);
             delta = explanation_errors(ep, settings_.replay.delta_mode, settings_.td);
         }
+        if (oracle || observe) g_true = true_td_slopes(ep, values, q_, settings_.td);
         for (Index t = 0; t < ep.length(); ++t) {
             const auto a = static_cast<std::size_t>(ep.actions[static_cast<std::size_t>(t)]);
             auto& set = sets[a];
@@ -148,8 +174,24 @@ ReplayStats Learner::replay() {
                 set.slopes.col(i) = g.col(t);
                 const double clip = settings_.replay.slope_clip;
                 if (const double norm = g.col(t).norm(); clip > 0.0 && norm > clip) set.slopes.col(i) *= clip / norm;
-                set.slope_weights[i] = arbitration_.alpha(delta[t]);
+                double error = 0.0;
+                if (oracle || observe)
+                    error = slope_error(ep.true_derivatives[static_cast<std::size_t>(t)], set.slopes.col(i),
+                                        g_true.col(t));
+                set.slope_weights[i] = oracle ? arbitration_.alpha_given_slope_error(delta[t], error)
+                                              : arbitration_.alpha(delta[t]);
                 alpha_sum += set.slope_weights[i];
+                if (observe) {
+                    record.episode = static_cast<Index>(e);
+                    record.step = t;
+                    record.action = static_cast<int>(a);
+                    record.delta = delta[t];
+                    record.alpha = set.slope_weights[i];
+                    record.slope_error = error;
+                    record.extracted = set.slopes.col(i);
+                    record.truth = g_true.col(t);
+                    slope_observer_(record);
+                }
             }
             ++stats.examples;
         }

@@ -14,6 +14,13 @@ public:
     virtual double alpha(double delta) const = 0;
     /// Human-readable, e.g. "LOB*(delta_max=0.5)".
     virtual std::string describe() const = 0;
+    /// Whether alpha needs the example's true slope error (OracleArbitration,
+    /// oracle_arbitration.hpp): the learner then computes it from the
+    /// environment's true derivatives and calls alpha_given_slope_error.
+    virtual bool needs_true_slope_error() const { return false; }
+    /// Slope weight given delta and the true slope error (>= 0); by default
+    /// the error is not looked at.
+    virtual double alpha_given_slope_error(double delta, double /*true_slope_error*/) const { return alpha(delta); }
 };
 
 /// LOB*: alpha = max(0, 1 - delta/delta_max)  (paper Eq. 1).
@@ -46,11 +53,12 @@ public:
     std::string describe() const override;
 };
 
-/// Which policy, with its one parameter (the other is unused).
+/// Which policy, with its one parameter (the others are unused).
 struct ArbitrationSettings {
-    enum class Policy { lob_star, static_alpha, induction } policy = Policy::lob_star;
-    double delta_max = 0.05;  ///< LOB*
-    double alpha = 1.0;       ///< static
+    enum class Policy { lob_star, static_alpha, induction, oracle } policy = Policy::lob_star;
+    double delta_max = 0.05;       ///< LOB*
+    double alpha = 1.0;            ///< static
+    double slope_error_max = 1.0;  ///< oracle
 };
 
 /// The policy `settings` name. Throws ConfigError for a parameter out of

@@ -80,6 +80,12 @@ struct VariantPlan {
     bool uses_domain_theory() const { return domain_theory.source != DomainTheoryPlan::Source::none; }
 };
 
+/// "diagnostics" (experiment/slope_diagnostics.hpp): off by default.
+struct DiagnosticsPlan {
+    bool slopes = false;  ///< record every example's extracted and true slopes
+    int every = 1;        ///< ... at every `every`-th replay
+};
+
 struct ExperimentPlan {
     std::filesystem::path file;  ///< the config file ("" when parsed from memory)
     std::string label;           ///< how errors name the file
@@ -95,6 +101,7 @@ struct ExperimentPlan {
     std::vector<VariantPlan> variants;
     /// How the summary judges runs and compares variants (the base's "summary" block).
     SummarySettings summary;
+    DiagnosticsPlan diagnostics;
     /// The config as written to config.resolved.json: every default filled
     /// in and the resolved variants. A record only: nothing reads settings from it.
     nlohmann::json resolved;

@@ -2,10 +2,13 @@
 // What a run produces: per-episode records, the final policy's results in
 // each test world, and what it used.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace ebnn::experiment {
+
+class SlopeTable;  // slope_diagnostics.hpp
 
 struct EpisodeRecord {
     int episode = 0;  ///< 1-based
@@ -34,6 +37,8 @@ struct RunResult {
     double domain_theory_rms = -1.0;  ///< test RMS of the action models; < 0: none used
     std::string domain_theory_dir;
     double seconds = 0.0;
+    /// The slope diagnostics of the run (null when off or without slopes).
+    std::shared_ptr<const SlopeTable> slopes;
 };
 
 }  // namespace ebnn::experiment

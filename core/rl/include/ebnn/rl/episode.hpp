@@ -3,6 +3,7 @@
 // and the pay-offs r_0..r_{T-1} that followed them, and how it ended.
 #include <vector>
 
+#include "ebnn/transition_derivatives.hpp"
 #include "ebnn/types.hpp"
 
 namespace ebnn::rl {
@@ -18,6 +19,9 @@ struct Episode {
     /// delta of the domain theory's explanation of each step's transition
     /// (ActionModels::explain), size T; empty without a domain theory.
     Vector step_errors;
+    /// The environment's true derivatives of each step (rl/true_slopes.hpp),
+    /// size T; empty unless the learner records them (slope oracle).
+    std::vector<TransitionDerivatives> true_derivatives;
 
     Index length() const { return static_cast<Index>(actions.size()); }
     Index observation_dim() const { return states.rows(); }

@@ -3,6 +3,7 @@
 // exploration policy, keep every episode, and after each one re-estimate all
 // targets (Eq. 4) and slopes (Eq. 7) by replaying the episodes backwards,
 // weight each slope by alpha = arbitration(delta), and refit every Q_a.
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "ebnn/rl/exploration.hpp"
 #include "ebnn/rl/q_function.hpp"
 #include "ebnn/rl/td_targets.hpp"
+#include "ebnn/transition_derivatives.hpp"
 
 namespace ebnn::rl {
 
@@ -42,6 +44,18 @@ struct ReplayStats {
     Index examples = 0;
 };
 
+/// One replayed example as the slope oracle sees it (rl/true_slopes.hpp).
+struct SlopeRecord {
+    int replay = 0;   ///< the replay after episode `replay` (1-based)
+    Index episode = 0, step = 0;  ///< the example: step `step` of episode `episode` (0-based)
+    int action = 0;
+    double delta = 0.0, alpha = 0.0;
+    double slope_error = 0.0;  ///< |P g - g*|
+    Vector extracted;  ///< g: the target slope as fitted (after slope_clip)
+    Vector truth;      ///< g*: the same chain through the true derivatives
+};
+using SlopeObserver = std::function<void(const SlopeRecord&)>;
+
 struct Evaluation {
     double success_rate = 0.0;  ///< fraction of test starts that reach the goal
     double mean_steps = 0.0;    ///< mean episode length over all test starts
@@ -66,6 +80,10 @@ public:
     EpisodeOutcome explore(std::uint64_t seed);
     /// Re-estimate every target and slope from all episodes and refit each Q_a.
     ReplayStats replay();
+    /// Show `observer` every example of every `every`-th replay, with its
+    /// true slope. Throws ConfigError if the environment offers no true
+    /// derivatives. Without a domain theory there are no slopes to show.
+    void observe_slopes(SlopeObserver observer, int every);
 
     const QFunction& q() const { return q_; }
     const std::vector<Episode>& episodes() const { return episodes_; }
@@ -79,6 +97,13 @@ private:
     Exploration exploration_;
     std::vector<Episode> episodes_;
     bool use_slopes_;
+    // The slope oracle: the environment's true derivatives (null if it has
+    // none), recorded per step when the arbitration or an observer needs them.
+    const DifferentiableEnvironment* derivatives_ = nullptr;
+    bool record_truth_ = false;
+    SlopeObserver slope_observer_;
+    int observe_every_ = 1;
+    int replays_ = 0;
 };
 
 }  // namespace ebnn::rl
