@@ -34,7 +34,7 @@ mkdir -p "$runs" "$results"
 case $what in
     fig13)
         out=$runs/oracle-fig13
-        nice -n 10 "$ebnn" run "$here/oracle-fig13.json" --out "$out" --overwrite -q "${extra[@]}" | tee "$results/fig13-summary.txt"
+        nice -n 10 "$ebnn" run "$here/oracle-fig13.json" --out "$out" --overwrite -q "${extra[@]}" | grep -v "^results: " | tee "$results/fig13-summary.txt"
         cp "$out/summary.csv" "$results/fig13-summary.csv"
         cp "$out/slope-correlation.csv" "$results/fig13-slope-correlation.csv"
         "$ebnn" plot "$out" --out "$results/fig13.png"
@@ -46,7 +46,7 @@ case $what in
         for n in $sizes; do
             out=$runs/oracle-fig15-n$n
             nice -n 10 "$ebnn" run "$here/oracle-fig15.json" --set "domain_theory.examples_per_action=$n" \
-                --out "$out" --overwrite -q "${extra[@]}" | tee -a "$results/fig15-summary.txt"
+                --out "$out" --overwrite -q "${extra[@]}" | grep -v "^results: " | tee -a "$results/fig15-summary.txt"
             if ((first)); then
                 head -n 1 "$out/summary.csv" | sed 's/^/examples_per_action,/' >"$results/fig15-summary.csv"
                 head -n 1 "$out/slope-correlation.csv" | sed 's/^/examples_per_action,/' >"$results/fig15-slope-correlation.csv"
