@@ -1,4 +1,4 @@
-ebnn_add_test(NAME test_environments SOURCES test_simworld.cpp test_xavier.cpp)
+ebnn_add_test(NAME test_environments SOURCES test_simworld.cpp test_simworld_worlds.cpp test_xavier.cpp)
 # The reference policies of the environments (shared with their probe tools).
 target_include_directories(test_environments PRIVATE "${PROJECT_SOURCE_DIR}/environments")
 add_dependencies(test_environments ebnn-simworld ebnn-xavier)

@@ -10,7 +10,8 @@ ebnn_add_test(NAME test_rl SOURCES
   learning_test.cpp
   q_function_test.cpp
   q_gradients_test.cpp
-  conditions_test.cpp)
+  conditions_test.cpp
+  transfer_test.cpp)
 foreach(dep ebnn_test_plugins ebnn-mlp ebnn-nearest ebnn-simworld)
   if(TARGET ${dep})
     add_dependencies(test_rl ${dep})

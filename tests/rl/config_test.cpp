@@ -26,17 +26,7 @@ json valid_config() {
 template <class E>
 std::string error_of(const json& config) {
     test::TempDir dir;
-    const auto file = test::write_json(dir / "exp.json", config);
-    PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
-    try {
-        experiment::load_experiment(file, registry);
-    } catch (const E& e) {
-        return e.what();
-    } catch (const std::exception& e) {
-        FAIL("wrong exception type: " << e.what());
-    }
-    FAIL("config was accepted");
-    return {};
+    return test::load_error_in<E>(dir.path(), config);
 }
 
 }  // namespace

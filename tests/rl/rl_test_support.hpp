@@ -7,7 +7,11 @@
 
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+
+#include "ebnn/experiment/config.hpp"
+#include "ebnn/registry.hpp"
 
 namespace ebnn::test {
 
@@ -37,6 +41,23 @@ private:
 inline std::filesystem::path write_json(const std::filesystem::path& file, const nlohmann::json& j) {
     std::ofstream(file) << j.dump(2);
     return file;
+}
+
+/// The message of the E that loading `config` from `dir`/exp.json throws,
+/// with the test plugins; fails the test if another error or none is thrown.
+template <class E>
+std::string load_error_in(const std::filesystem::path& dir, const nlohmann::json& config) {
+    const auto file = write_json(dir / "exp.json", config);
+    PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
+    try {
+        experiment::load_experiment(file, registry);
+    } catch (const E& e) {
+        return e.what();
+    } catch (const std::exception& e) {
+        FAIL("wrong exception type: " << e.what());
+    }
+    FAIL("config was accepted");
+    return {};
 }
 
 }  // namespace ebnn::test

@@ -33,7 +33,7 @@ void build_plugin_objects(const ExperimentPlan& plan, const VariantPlan& variant
         build_approximator(registry, q.plugin, q_function_spec(q, plan.observation_dim, a, first_seed), q.params_at);
     const DomainTheoryPlan& dt = variant.domain_theory;
     if (dt.source == DomainTheoryPlan::Source::saved) {
-        load_domain_theory(dt.saved_dir, registry, plan.domain_theory_fit(), dt.path_at);
+        load_domain_theory(dt.saved_dir, registry, plan.domain_theory_fit(dt), dt.path_at);
     } else if (dt.source == DomainTheoryPlan::Source::trained) {
         const DomainTheorySettings s = dt.for_run(first_seed);
         for (int a = 0; a < plan.action_count; ++a)

@@ -133,6 +133,17 @@ std::string DomainTheorySettings::key(const json& code_versions) const {
     return fmt::format("{}-{:016x}", name, fnv1a(identity.dump()));
 }
 
+std::string param_differences(const json& saved, const json& wanted) {
+    std::string differences;
+    for (const auto& op : json::diff(saved, wanted)) {
+        const json::json_pointer at(op["path"].get<std::string>());
+        differences += fmt::format("\n    {}: trained with {}, the experiment has {}", at.to_string(),
+                                   saved.contains(at) ? saved[at].dump() : "(absent)",
+                                   wanted.contains(at) ? wanted[at].dump() : "(absent)");
+    }
+    return differences;
+}
+
 namespace {
 
 /// Action models trained and measured, before they are saved.
@@ -288,18 +299,6 @@ fs::path model_path(const fs::path& dir, const std::string& name, const std::str
     return file;
 }
 
-/// "\n    /key: trained with X, the experiment has Y" per differing parameter.
-std::string param_differences(const json& saved, const json& wanted) {
-    std::string differences;
-    for (const auto& op : json::diff(saved, wanted)) {
-        const json::json_pointer at(op["path"].get<std::string>());
-        differences += fmt::format("\n    {}: trained with {}, the experiment has {}", at.to_string(),
-                                   saved.contains(at) ? saved[at].dump() : "(absent)",
-                                   wanted.contains(at) ? wanted[at].dump() : "(absent)");
-    }
-    return differences;
-}
-
 /// The manifest's sizes and environment are the experiment's.
 void check_manifest_fits(const json& m, const fs::path& dir, const DomainTheoryExpectation& expected,
                          const std::string& context) {
@@ -319,7 +318,9 @@ void check_manifest_fits(const json& m, const fs::path& dir, const DomainTheoryE
     if (const json saved = m["environment"].value("params", json());
         !expected.env_params.is_null() && saved != expected.env_params)
         throw ConfigError(where + ": the domain theory was trained for other environment parameters:" +
-                          param_differences(saved, expected.env_params));
+                          param_differences(saved, expected.env_params) +
+                          "\n  (action models of another world are used only by request: \"transfer\": true "
+                          "in the domain_theory block)");
 }
 
 /// The model files' containers and headers too (not their payloads), so

@@ -24,6 +24,13 @@ DomainTheoryExpectation ExperimentPlan::domain_theory_fit() const {
     return {environment.plugin, environment.params, observation_dim, action_count};
 }
 
+DomainTheoryExpectation ExperimentPlan::domain_theory_fit(const DomainTheoryPlan& dt) const {
+    DomainTheoryExpectation fit = domain_theory_fit();
+    if (!dt.trained_in.is_null()) fit.env_params = dt.trained_in;
+    else if (dt.transfer) fit.env_params = nullptr;  // null: the parameters are not compared
+    return fit;
+}
+
 ApproximatorSpec q_function_spec(const PluginChoice& q_function, Index observation_dim, int action,
                                  std::uint64_t run_seed) {
     ApproximatorSpec spec;

@@ -1,8 +1,11 @@
 // Stage 4 of parse_experiment: where each variant's action models come
 // from. A saved domain theory must fit the environment (its manifest and
 // model headers are read); a trained one's plugin, parameters and counts
-// must check. Variants without one (induction) are not looked at.
+// must check; one of another world (transfer, trained_in) is used only by
+// request. Variants without one (induction) are not looked at.
 #include <string>
+
+#include <fmt/format.h>
 
 #include "config_stages.hpp"
 #include "ebnn/error.hpp"
@@ -21,8 +24,12 @@ void resolve_saved(DomainTheoryPlan& plan, json& block, const ExperimentPlan& ex
     const fs::path path = block["path"].get<std::string>();
     plan.source = DomainTheoryPlan::Source::saved;
     plan.saved_dir = fs::absolute(path.is_absolute() ? path : base_dir / path).lexically_normal();
-    const json manifest = read_domain_theory_manifest(plan.saved_dir, experiment.domain_theory_fit(), plan.path_at);
+    const json manifest =
+        read_domain_theory_manifest(plan.saved_dir, experiment.domain_theory_fit(plan), plan.path_at);
     block["path"] = plan.saved_dir.string();
+    // The record names the world the models come from, as trained_in.
+    if (plan.transfer && plan.trained_in.is_null())
+        block["trained_in"] = manifest["environment"].value("params", json::object());
     const auto saved_plugin = manifest.at("approximator").at("plugin").get<std::string>();
     require_plugin(registry, saved_plugin, PluginKind::approximator, plan.path_at);
 }
@@ -33,7 +40,7 @@ void resolve_trained(DomainTheoryPlan& plan, MergedVariant& variant, const Exper
     DomainTheorySettings& s = plan.training;
     plan.source = DomainTheoryPlan::Source::trained;
     s.env_plugin = experiment.environment.plugin;
-    s.env_params = experiment.environment.params;
+    s.env_params = plan.trained_in.is_null() ? experiment.environment.params : plan.trained_in;
     s.plugin = block["plugin"].get<std::string>();
     require_plugin(registry, s.plugin, PluginKind::approximator, variant.at("domain_theory") + "/plugin");
     s.params = registry.resolve_params(s.plugin, block["params"], plan.params_at);
@@ -45,6 +52,38 @@ void resolve_trained(DomainTheoryPlan& plan, MergedVariant& variant, const Exper
     s.payoff_scale = block["payoff_scale"].get<double>();
 }
 
+/// transfer and trained_in: the world of the action models, of the
+/// experiment's plugin and sizes; another world than the experiment's only
+/// with transfer.
+void resolve_transfer(DomainTheoryPlan& plan, MergedVariant& variant, const ExperimentPlan& experiment,
+                      PluginRegistry& registry) {
+    json& block = variant.config["domain_theory"];
+    plan.transfer = block["transfer"].get<bool>();
+    const bool saved = !block["path"].get<std::string>().empty();
+    if (!block.contains("trained_in")) {
+        if (plan.transfer && !saved)
+            throw ConfigError(variant.at("domain_theory", "transfer") +
+                              ": nothing to transfer: name the world to train the action models in "
+                              "(trained_in) or a saved domain theory (path)");
+        return;
+    }
+    const std::string at = variant.at("domain_theory", "trained_in");
+    const PluginChoice& env = experiment.environment;
+    plan.trained_in = registry.resolve_params(env.plugin, block["trained_in"], at);
+    block["trained_in"] = plan.trained_in;
+    const auto world = registry.create_environment(env.plugin, plan.trained_in, at);
+    if (world->observation_dim() != experiment.observation_dim || world->action_count() != experiment.action_count)
+        throw DimensionError(fmt::format("{}: that world has {} observations and {} actions, the experiment's {} "
+                                         "and {}; its action models cannot be used here",
+                                         at, world->observation_dim(), world->action_count(),
+                                         experiment.observation_dim, experiment.action_count));
+    if (!plan.transfer && plan.trained_in != env.params)
+        throw ConfigError(at + ": names other environment parameters than the experiment's:" +
+                          param_differences(plan.trained_in, env.params) +
+                          "\n  (action models of another world are used only by request: \"transfer\": true "
+                          "in the domain_theory block)");
+}
+
 }  // namespace
 
 void resolve_domain_theory(VariantPlan& plan, MergedVariant& variant, const ExperimentPlan& experiment,
@@ -53,6 +92,7 @@ void resolve_domain_theory(VariantPlan& plan, MergedVariant& variant, const Expe
     DomainTheoryPlan& dt = plan.domain_theory;
     dt.path_at = variant.at("domain_theory") + "/path";
     dt.params_at = variant.at("domain_theory") + "/params";
+    resolve_transfer(dt, variant, experiment, registry);
     if (!variant.config["domain_theory"]["path"].get<std::string>().empty())
         resolve_saved(dt, variant.config["domain_theory"], experiment, base_dir, registry);
     else

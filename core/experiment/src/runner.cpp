@@ -61,7 +61,7 @@ std::shared_ptr<const rl::ActionModels> action_models(const ExperimentPlan& plan
     StoredActionModels stored;
     if (dt.source == DomainTheoryPlan::Source::none) return nullptr;
     if (dt.source == DomainTheoryPlan::Source::saved)
-        stored = load_domain_theory(dt.saved_dir, registry, plan.domain_theory_fit(), dt.path_at);
+        stored = load_domain_theory(dt.saved_dir, registry, plan.domain_theory_fit(dt), dt.path_at);
     else {
         // Training takes long (thousands of examples per action): say so, once it is done too.
         const auto t0 = Clock::now();

@@ -84,6 +84,10 @@ struct DomainTheoryExpectation {
     int action_count = 0;
 };
 
+/// "\n    /key: trained with X, the experiment has Y" per parameter that
+/// differs between the environment parameters `saved` and `wanted`.
+std::string param_differences(const nlohmann::json& saved, const nlohmann::json& wanted);
+
 /// Read manifest.json of `dir` and check it: ConfigError naming `context`
 /// for a missing manifest or another environment, DimensionError for other
 /// dimensions, ModelFileError naming the file and the key for a malformed

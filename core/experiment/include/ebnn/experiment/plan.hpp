@@ -53,6 +53,13 @@ struct DomainTheoryPlan {
     std::filesystem::path saved_dir;  ///< saved: absolute and normal
     std::string path_at;              ///< "exp.json: /domain_theory/path", for errors
     std::string params_at;            ///< "exp.json: /domain_theory/params", for errors
+    /// domain_theory.transfer: action models of another world of the same
+    /// plugin are used (a saved one's manifest may name other parameters).
+    bool transfer = false;
+    /// domain_theory.trained_in, resolved: the world the action models are
+    /// trained in (trained) or must have been trained in (saved); null: the
+    /// experiment's environment (or, saved with transfer, any world).
+    nlohmann::json trained_in;
 
     /// The training settings of the run with seed `run_seed` (its "domain_theory" stream).
     DomainTheorySettings for_run(std::uint64_t run_seed) const;
@@ -103,6 +110,9 @@ struct ExperimentPlan {
     bool trains_domain_theories() const;
     /// What a domain theory must fit to be used in this experiment.
     DomainTheoryExpectation domain_theory_fit() const;
+    /// What `dt`'s saved domain theory must fit: the world it names in
+    /// trained_in, any world of the plugin with transfer, else this one's.
+    DomainTheoryExpectation domain_theory_fit(const DomainTheoryPlan& dt) const;
 };
 
 /// The spec of action `action`'s Q approximator in the run with seed `run_seed`.
