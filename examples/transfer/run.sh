@@ -68,4 +68,5 @@ for world in ${only//,/ }; do
         "$ebnn" plot "$runs/$world" --out "$results/$world.png" || true
     fi
 done
-echo "results: $results"
+bash "$here/table.sh" "$results" ${only//,/ } > "$results/tables.md"
+echo "results: $results (tables.md: the README's tables)"
