@@ -18,6 +18,7 @@
 #   --only      comma list of worlds (default: moved-goal,new-obstacle,moved-goal-new-obstacle)
 #   --no-plots  tables only
 #
+# (The summaries' "results: <folder>" line is left out of the .txt copies.)
 # Each world gives two run folders: <world>/ (the summary compares every
 # variant with induction) and <world>-vs-native/ (the same runs, copied, with
 # the summary comparing every variant with the native action models: the
@@ -54,14 +55,14 @@ for world in ${only//,/ }; do
     existing=""; [[ -d $runs/$world ]] && existing=--resume
     echo "== $(date -u +%H:%M:%S) ebnn run $config --out $runs/$world $existing --threads $threads ${seeds:+--seeds $seeds}"
     "$ebnn" run "$config" --out "$runs/$world" $existing --threads "$threads" ${seeds:+--seeds "$seeds"} --quiet \
-        | tee "$results/$world-summary.txt"
+        | sed '/^results: /d' | tee "$results/$world-summary.txt"
     # The same units, summarized against the native action models.
     rm -rf "$runs/$world-vs-native"
     cp -r "$runs/$world" "$runs/$world-vs-native"
     "$ebnn" run "$config" --set "summary.baseline=$native" --threads "$threads" ${seeds:+--seeds "$seeds"} --check \
         | sed '$d' > "$runs/$world-vs-native/config.resolved.json"
     "$ebnn" run "$config" --set "summary.baseline=$native" --out "$runs/$world-vs-native" --resume \
-        --threads "$threads" ${seeds:+--seeds "$seeds"} --quiet | tee "$results/$world-vs-native-summary.txt"
+        --threads "$threads" ${seeds:+--seeds "$seeds"} --quiet | sed '/^results: /d' | tee "$results/$world-vs-native-summary.txt"
     cp "$runs/$world/summary.csv" "$results/$world-summary.csv"
     cp "$runs/$world-vs-native/summary.csv" "$results/$world-vs-native-summary.csv"
     if (( plots )); then
