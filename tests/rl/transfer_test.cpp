@@ -147,3 +147,21 @@ TEST_CASE("transfer needs a world to transfer from, of the experiment's sizes") 
     PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
     CHECK_NOTHROW(load(dir, config, registry));
 }
+
+TEST_CASE("the shipped transfer configs parse, and train their transfer variant in the paper's world") {
+    const auto configs = std::filesystem::path(EBNN_SOURCE_DIR) / "examples" / "transfer" / "configs";
+    int checked = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(configs)) {
+        INFO(entry.path().string());
+        PluginRegistry registry;
+        const auto plan = experiment::load_experiment(entry.path(), registry);
+        const json paper_world = registry.resolve_params("simworld", json::object(), "test");
+        REQUIRE(plan.variants.size() == 3);
+        CHECK(plan.environment.params != paper_world);
+        CHECK(plan.variants[0].domain_theory.training.env_params == paper_world);
+        CHECK(plan.variants[1].domain_theory.training.env_params == plan.environment.params);
+        CHECK_FALSE(plan.variants[2].uses_domain_theory());
+        ++checked;
+    }
+    CHECK(checked == 3);
+}
