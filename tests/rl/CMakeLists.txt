@@ -14,7 +14,8 @@ ebnn_add_test(NAME test_rl SOURCES
   exploration_diagnostics_test.cpp
   tuned_baseline_test.cpp
   oracle_test.cpp
-  slope_diagnostics_test.cpp)
+  slope_diagnostics_test.cpp
+  transfer_test.cpp)
 foreach(dep ebnn_test_plugins ebnn-mlp ebnn-nearest ebnn-simworld ebnn-xavier)
   if(TARGET ${dep})
     add_dependencies(test_rl ${dep})
