@@ -44,5 +44,8 @@ if(EBNN_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeList
   add_subdirectory(bench)
 endif()
 
+include(BuildSpeed)
+ebnn_speed_up_build()  # after every target is defined
+
 install(DIRECTORY schemas/ DESTINATION "${EBNN_INSTALL_SCHEMA_DIR}" FILES_MATCHING PATTERN "*.json")
 include(Install)

@@ -3,8 +3,16 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
-add_library(ebnn_test_main OBJECT main.cpp)
-target_link_libraries(ebnn_test_main PUBLIC Catch2::Catch2)
+# Catch2's main and implementation: prebuilt where the package ships them
+# (Debian's catch2: Catch2::Catch2WithMain), which saves compiling them
+# (20-40 s) in every build; else main.cpp.
+if(TARGET Catch2::Catch2WithMain)
+  add_library(ebnn_test_main INTERFACE)
+  target_link_libraries(ebnn_test_main INTERFACE Catch2::Catch2WithMain)
+else()
+  add_library(ebnn_test_main OBJECT main.cpp)
+  target_link_libraries(ebnn_test_main PUBLIC Catch2::Catch2)
+endif()
 
 # ebnn_add_test(NAME <name> SOURCES <src>... [LIBS <lib>...])
 function(ebnn_add_test)

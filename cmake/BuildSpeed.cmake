@@ -1,0 +1,83 @@
+# Build-time savings that leave the compiled code of the Release core and
+# plugins as it is (the committed paper results depend on it): precompiled
+# headers and lighter flags for test code, and precompiled headers for every
+# target of a sanitizer build. Measured: .ci/README.md.
+#
+#   -DEBNN_PRECOMPILE_HEADERS=OFF   no precompiled headers (e.g. to check that
+#                                   every test file includes what it uses)
+option(EBNN_PRECOMPILE_HEADERS "Precompile the heavy common headers (test targets; every target of a sanitizer build)" ON)
+
+# What nearly every file includes, directly or through ebnn/types.hpp and
+# the JSON-reading headers: parsing these costs 4-5 s per file, more than
+# most files' own code. The headers of this project stay out (a change to one
+# would rebuild every precompiled header).
+set(EBNN_PCH_HEADERS <algorithm> <filesystem> <functional> <map> <memory> <string> <vector>
+                     <nlohmann/json.hpp> <Eigen/Core>)
+# A precompiled header is built once per target and costs about as much as
+# one file's parse: only targets with this many C++ files gain from one.
+set(EBNN_PCH_MIN_SOURCES 3)
+
+# _ebnn_cxx_source_count(<target> <out>): the number of C++ files <target> compiles.
+function(_ebnn_cxx_source_count target out)
+  get_target_property(sources ${target} SOURCES)
+  set(n 0)
+  foreach(source IN LISTS sources)
+    get_source_file_property(header_only "${source}" TARGET_DIRECTORY ${target} HEADER_FILE_ONLY)
+    if(source MATCHES "\\.(cpp|cc|cxx)$" AND NOT header_only)
+      math(EXPR n "${n} + 1")
+    endif()
+  endforeach()
+  set(${out} ${n} PARENT_SCOPE)
+endfunction()
+
+# _ebnn_targets_under(<dir> <out>): the build-system targets of <dir> and its subfolders.
+function(_ebnn_targets_under dir out)
+  get_property(targets DIRECTORY "${dir}" PROPERTY BUILDSYSTEM_TARGETS)
+  get_property(subdirs DIRECTORY "${dir}" PROPERTY SUBDIRECTORIES)
+  foreach(subdir IN LISTS subdirs)
+    _ebnn_targets_under("${subdir}" more)
+    list(APPEND targets ${more})
+  endforeach()
+  set(${out} ${targets} PARENT_SCOPE)
+endfunction()
+
+# ebnn_speed_up_build(): call once, at the end of the top-level CMakeLists.txt.
+#  - Test code (targets defined under tests/) builds at -O2 instead of -O3 in
+#    Release: it drives the core and plugins, which keep their flags.
+#  - Precompiled headers (EBNN_PRECOMPILE_HEADERS): for the test targets in
+#    every build (plus Catch2 for those that link it), and for every target
+#    in a sanitizer build (EBNN_SANITIZE), whose code is only tested. The
+#    Release core and plugins compile without, so their files are still
+#    checked to include what they use.
+function(ebnn_speed_up_build)
+  _ebnn_targets_under("${PROJECT_SOURCE_DIR}" targets)
+  foreach(target IN LISTS targets)
+    get_target_property(type ${target} TYPE)
+    if(NOT type MATCHES "^(EXECUTABLE|SHARED_LIBRARY|MODULE_LIBRARY|STATIC_LIBRARY|OBJECT_LIBRARY)$")
+      continue()
+    endif()
+    get_target_property(dir ${target} SOURCE_DIR)
+    string(FIND "${dir}/" "${PROJECT_SOURCE_DIR}/tests/" at)
+    set(is_test_code OFF)
+    if(at EQUAL 0)
+      set(is_test_code ON)
+    endif()
+    if(is_test_code)
+      target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O2>)
+    endif()
+    if(NOT EBNN_PRECOMPILE_HEADERS OR NOT (is_test_code OR EBNN_SANITIZE))
+      continue()
+    endif()
+    _ebnn_cxx_source_count(${target} n)
+    get_target_property(libs ${target} LINK_LIBRARIES)
+    # Only targets that see Eigen and nlohmann-json: those of this project's libraries.
+    if(n LESS EBNN_PCH_MIN_SOURCES OR NOT (target MATCHES "^ebnn_" OR libs MATCHES "ebnn"))
+      continue()
+    endif()
+    set(headers ${EBNN_PCH_HEADERS})
+    if(libs MATCHES "Catch2|ebnn_test_main")
+      list(APPEND headers <catch2/catch.hpp>)
+    endif()
+    target_precompile_headers(${target} PRIVATE ${headers})
+  endforeach()
+endfunction()
