@@ -27,15 +27,15 @@ install_missing() {
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
-# configure_sanitized DIR SANITIZERS COMPILER [CMAKE_ARG...]: a Debug build with -O1
-# (plain -O0 makes the learning tests several times slower under the
-# sanitizers) and the sanitizers for every target (cmake/Sanitizers.cmake),
-# configured once.
+# configure_sanitized DIR SANITIZERS COMPILER DEBUG_INFO [CMAKE_ARG...]: a Debug
+# build with -O1 (plain -O0 makes the learning tests several times slower
+# under the sanitizers), debug info DEBUG_INFO, and the sanitizers for every
+# target (cmake/Sanitizers.cmake), configured once.
 configure_sanitized() {
-  local dir=$1 sanitize=$2 cxx=$3
-  shift 3
+  local dir=$1 sanitize=$2 cxx=$3 debug_info=$4
+  shift 4
   [ ! -f "$dir/CMakeCache.txt" ] || return 0
-  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g" \
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 $debug_info" \
         -DCMAKE_CXX_COMPILER="$cxx" -DEBNN_SANITIZE="$sanitize" -DEBNN_BUILD_BENCHMARKS=OFF "$@"
 }
 
@@ -43,11 +43,14 @@ configure_sanitized() {
 # .ci/fuzz (the fuzzers are built in it).
 asan_build_dir=${ASAN_BUILD_DIR:-build-asan}
 tsan_build_dir=${TSAN_BUILD_DIR:-build-tsan}
+# Debug info: line tables only (clang -gline-tables-only, gcc -g1), all a
+# sanitizer report needs for file:line:column stacks, inlined frames
+# included; full -g costs build time and has no reader in CI.
 # clang: the fuzzers need it, and it compiles this code about twice as fast as gcc.
-configure_asan() { configure_sanitized "$asan_build_dir" address,undefined "$clang_cxx" -DEBNN_BUILD_FUZZERS=ON; }
+configure_asan() { configure_sanitized "$asan_build_dir" address,undefined "$clang_cxx" -gline-tables-only -DEBNN_BUILD_FUZZERS=ON; }
 # The TSan build, with GCC: clang 14's shared TSan runtime, which dlopen'ed
 # plugins need, crashes at start-up (cmake/Sanitizers.cmake).
-configure_tsan() { configure_sanitized "$tsan_build_dir" thread g++; }
+configure_tsan() { configure_sanitized "$tsan_build_dir" thread g++ -g1; }
 
 # Sanitizer run-time options (kept if already set): stop at the first
 # report, with a symbolized stack; leak checks at exit (LSan, part of ASan).
