@@ -57,14 +57,15 @@ TEST_CASE("chains: nested sequences, parallels and selections do not allocate on
     const auto inner = ebnn::sequence({ebnn::parallel({f1, f2}), wide});
     const auto chain = ebnn::sequence({inner, f4});  // a chain inside a chain
     const Matrix X = Matrix::Random(4, 9), V = Matrix::Random(2, 9);
-    Matrix Y(2, 9), G(4, 9);
+    const Matrix X_wide = Matrix::Random(5, 9);  // inputs of `wide` (5 rows; X has 4)
+    Matrix Y(2, 9), G(4, 9), G_wide(5, 9);
     Vector y(2), g(4);
     auto hot_path = [&] {
         chain->predict_batch(X, Y);
         chain->predict_and_vjp(X.col(0), V.col(0), y, g);
         chain->vjp(X.col(1), V.col(1), g);
         chain->vjp_batch(X, V, G);
-        wide->vjp_batch(X.topRows(5), Matrix::Zero(6, 9).eval(), G.topRows(5));
+        wide->vjp_batch(X_wide, Matrix::Zero(6, 9).eval(), G_wide);
     };
     hot_path();
     // The warm arena gives the same numbers: the composition, written out.
@@ -84,8 +85,8 @@ TEST_CASE("chains: nested sequences, parallels and selections do not allocate on
         chain->predict_and_vjp(X.col(0), V.col(0), y, g);
         chain->vjp(X.col(1), V.col(1), g);
         chain->vjp_batch(X, V, G);
-        wide->vjp_batch(X.topRows(5), V_fixed, G_fixed);
-        wide->vjp(X.col(2).head(5), V_fixed.col(2), G_fixed.col(2));
+        wide->vjp_batch(X_wide, V_fixed, G_fixed);
+        wide->vjp(X_wide.col(2), V_fixed.col(2), G_fixed.col(2));
     }
     CHECK(allocations() - start == 0);
 }
