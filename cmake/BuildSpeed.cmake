@@ -3,9 +3,17 @@
 # headers and lighter flags for test code, and precompiled headers for every
 # target of a sanitizer build. Measured: .ci/README.md.
 #
-#   -DEBNN_PRECOMPILE_HEADERS=OFF   no precompiled headers (e.g. to check that
-#                                   every test file includes what it uses)
-option(EBNN_PRECOMPILE_HEADERS "Precompile the heavy common headers (test targets; every target of a sanitizer build)" ON)
+#   -DEBNN_PRECOMPILE_HEADERS=ON|OFF   precompiled headers; default ON in a
+#       sanitizer build (EBNN_SANITIZE), OFF otherwise: with them, GCC 12 at
+#       -O2/-O3 warns a false -Warray-bounds in tests/core/registry_test.cpp
+#       (std::string's inlined memcpy), and the Release build without them
+#       checks that every file includes what it uses.
+if(EBNN_SANITIZE)
+  set(_ebnn_pch_default ON)
+else()
+  set(_ebnn_pch_default OFF)
+endif()
+option(EBNN_PRECOMPILE_HEADERS "Precompile the heavy common headers (test targets; every target of a sanitizer build)" ${_ebnn_pch_default})
 
 # What nearly every file includes, directly or through ebnn/types.hpp and
 # the JSON-reading headers: parsing these costs 4-5 s per file, more than
@@ -44,11 +52,11 @@ endfunction()
 # ebnn_speed_up_build(): call once, at the end of the top-level CMakeLists.txt.
 #  - Test code (targets defined under tests/) builds at -O2 instead of -O3 in
 #    Release: it drives the core and plugins, which keep their flags.
-#  - Precompiled headers (EBNN_PRECOMPILE_HEADERS): for the test targets in
-#    every build (plus Catch2 for those that link it), and for every target
-#    in a sanitizer build (EBNN_SANITIZE), whose code is only tested. The
-#    Release core and plugins compile without, so their files are still
-#    checked to include what they use.
+#  - Precompiled headers (EBNN_PRECOMPILE_HEADERS, plus Catch2 for the
+#    targets that link it): for every target of 3+ files in a sanitizer
+#    build (EBNN_SANITIZE), whose code is only tested; turned on in another
+#    build, for the test targets only: the Release core and plugins never
+#    get them.
 function(ebnn_speed_up_build)
   _ebnn_targets_under("${PROJECT_SOURCE_DIR}" targets)
   foreach(target IN LISTS targets)
