@@ -81,13 +81,15 @@ std::string seed_text_error(const std::string& text) {
     return {};
 }
 
+json load_shipped_schema(const std::string& file_name) {
+    const fs::path file = schema_dir() / file_name;
+    json s = load_json_file(file);
+    check_schema(s, file.string());
+    return s;
+}
+
 const json& experiment_schema() {
-    static const json schema = [] {
-        const fs::path file = schema_dir() / "experiment.schema.json";
-        json s = load_json_file(file);
-        check_schema(s, file.string());
-        return s;
-    }();
+    static const json schema = load_shipped_schema("experiment.schema.json");
     return schema;
 }
 

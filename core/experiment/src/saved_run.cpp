@@ -18,12 +18,7 @@ using nlohmann::json;
 namespace {
 
 const json& conditions_schema() {
-    static const json schema = [] {
-        const fs::path file = schema_dir() / "conditions.schema.json";
-        json s = load_json_file(file);
-        check_schema(s, file.string());
-        return s;
-    }();
+    static const json schema = load_shipped_schema("conditions.schema.json");
     return schema;
 }
 

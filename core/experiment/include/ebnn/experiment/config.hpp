@@ -55,6 +55,10 @@ inline constexpr std::uint64_t kMaxSeed = std::numeric_limits<std::int64_t>::max
 /// most kMaxSeed. Returns "" if it is one, else why not (a CLI11 validator).
 std::string seed_text_error(const std::string& text);
 
+/// A shipped schema, schema_dir()/file_name, loaded and checked to be a
+/// valid JSON Schema (throws ConfigError naming the file otherwise).
+nlohmann::json load_shipped_schema(const std::string& file_name);
+
 /// The experiment schema (schema_dir()/experiment.schema.json).
 const nlohmann::json& experiment_schema();
 
