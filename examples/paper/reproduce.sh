@@ -17,14 +17,16 @@
 #   --seeds     comma list of run seeds replacing every config's (e.g. 1,2,...,10
 #               for tighter averages than the paper's 3 runs)
 #   --only      comma list of steps: fig13,fig15,fig17,fig15-delta-max,xavier,
-#               tables (default: all). xavier includes the generalization
-#               tests (evaluation.conditions of xavier-static.json)
+#               worlds,ablations,tables (default: all). xavier includes the
+#               generalization tests (evaluation.conditions of
+#               xavier-static.json); worlds runs configs/worlds/*.json (Figs. 13
+#               and 15 in other worlds), ablations configs/ablations/*.json
 #   --no-plots  tables only (tests/paper compares them with the committed ones)
 set -euo pipefail
 invocation="examples/paper/reproduce.sh $*"
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/../.." && pwd)
-mode=full build=${EBNN_BUILD:-$repo/build} runs="" results="" threads=2 seeds="" plots=1 only="fig13,fig15,fig17,fig15-delta-max,xavier,tables"
+mode=full build=${EBNN_BUILD:-$repo/build} runs="" results="" threads=2 seeds="" plots=1 only="fig13,fig15,fig17,fig15-delta-max,xavier,worlds,ablations,tables"
 while [[ $# -gt 0 ]]; do
     case $1 in
         --quick) mode=quick ;;
@@ -43,14 +45,21 @@ done
 runs=${runs:-$repo/runs/paper-$mode}
 results=${results:-$here/results/$mode}
 configs=$here/configs; [[ $mode == quick ]] && configs=$here/configs/quick
+# Logs and RUN-INFO.txt name paths relative to the repository (commands run
+# from its root), so that committed results hold no path of this machine.
+rel() { local p; p=$(realpath -m "$1"); [[ $p == "$repo"/* ]] && echo "${p#"$repo"/}" || echo "$p"; }
+runs=$(rel "$runs") results=$(rel "$results") configs=$(rel "$configs") build=$(rel "$build")
+cd "$repo"
 ebnn=$build/bin/ebnn
 [[ -x $ebnn ]] || { echo "reproduce.sh: $ebnn not found; build first (cmake --build $build --target ebnn ebnn-mlp ebnn-nearest ebnn-simworld ebnn-xavier) or pass --build" >&2; exit 1; }
 mkdir -p "$runs" "$results"
 want() { [[ ,$only, == *,$1,* ]]; }
 log=$runs/reproduce.log
-run() {  # run NAME CONFIG: one `ebnn run`, its output kept in the run folder's log
-    echo "== $(date -u +%H:%M:%S) ebnn run $2 --out $runs/$1 --overwrite --threads $threads ${seeds:+--seeds $seeds}" | tee -a "$log"
-    "$ebnn" run "$2" --out "$runs/$1" --overwrite --threads "$threads" ${seeds:+--seeds "$seeds"} --quiet | tee -a "$log"
+run() {  # run NAME CONFIG [OPTION...]: one `ebnn run`, its output kept in the run folder's log
+    local name=$1 config=$2
+    shift 2
+    echo "== $(date -u +%H:%M:%S) ebnn run $config --out $runs/$name --overwrite --threads $threads ${seeds:+--seeds $seeds} $*" | tee -a "$log"
+    "$ebnn" run "$config" --out "$runs/$name" --overwrite --threads "$threads" ${seeds:+--seeds "$seeds"} --quiet "$@" | tee -a "$log"
 }
 t0=$(date +%s)
 want fig13 && run fig13 "$configs/fig13.json"
@@ -58,12 +67,19 @@ want fig15 && run fig15 "$configs/fig15.json"
 want fig17 && run fig17 "$configs/fig17.json"
 want fig15-delta-max && run fig15-delta-max "$configs/fig15-delta-max.json"
 if want xavier; then
-    run xavier-static "$configs/xavier-static.json"
+    run xavier-static "$configs/xavier-static.json" --save-q  # saved Qs: the Fig. 10 paths
     run xavier-random "$configs/xavier-random.json"
 fi
+for step in worlds ablations; do  # one run folder <step>-<config> per config of the step (none in quick mode)
+    if want $step; then
+        for config in "$configs/$step"/*.json; do
+            [[ -f $config ]] && run "$step-$(basename "$config" .json)" "$config"
+        done
+    fi
+done
 if want tables; then
-    "$here/summarize.sh" "$runs" "$results"
-    (( plots )) && { "$here/plot.sh" "$results" "[$mode]" --runs "$runs" --ebnn "$ebnn" || true; }
+    examples/paper/summarize.sh "$runs" "$results"
+    (( plots )) && { examples/paper/plot.sh "$results" "[$mode]" --runs "$runs" --ebnn "$ebnn" || true; }
     {
         echo "mode: $mode"
         echo "command: $invocation"
