@@ -61,6 +61,23 @@ run() {  # run NAME CONFIG [OPTION...]: one `ebnn run`, its output kept in the r
     echo "== $(date -u +%H:%M:%S) ebnn run $config --out $runs/$name --overwrite --threads $threads ${seeds:+--seeds $seeds} $*" | tee -a "$log"
     "$ebnn" run "$config" --out "$runs/$name" --overwrite --threads "$threads" ${seeds:+--seeds "$seeds"} --quiet "$@" | tee -a "$log"
 }
+# Fig. 9 (the slope matrix of one trained Xavier action model: action 3, straight
+# ahead) and Fig. 10 (paths of one learned policy in the training world, with a
+# moved marker and with an unseen obstacle), from the first seed's run of
+# xavier-static (its Qs are saved).
+paper_pictures() {
+    local dir=$runs/xavier-static variant="with action models (nearest Q)" seed dt condition slug
+    seed=${seeds%%,*}; seed=${seed:-31}
+    local unit=$dir/runs/with-action-models-nearest-q-seed$seed.json
+    [[ -f $unit && -d $dir/runs/with-action-models-nearest-q-seed$seed.q ]] || return 0
+    dt=$(sed -n 's/^ *"domain_theory": "\(.*\)",$/\1/p' "$unit")
+    "$ebnn" inspect-dt "$dt" --action 3 --out "$results/fig9.png" > /dev/null
+    for condition in training "marker moved to x=6.5 y=4.5" "unseen obstacle: circle r=0.8 at x=5 y=3"; do
+        slug=$(echo "$condition" | tr -c 'a-z0-9\n' '-' | tr -s '-' | sed 's/-$//')
+        "$ebnn" trajectory "$dir" --variant "$variant" --seed "$seed" --start 0 --start 1 --start 2 --start 3 \
+            --condition "$condition" --out "$results/fig10-$slug.png" > /dev/null
+    done
+}
 t0=$(date +%s)
 want fig13 && run fig13 "$configs/fig13.json"
 want fig15 && run fig15 "$configs/fig15.json"
@@ -80,6 +97,7 @@ done
 if want tables; then
     examples/paper/summarize.sh "$runs" "$results"
     (( plots )) && { examples/paper/plot.sh "$results" "[$mode]" --runs "$runs" --ebnn "$ebnn" || true; }
+    (( plots )) && paper_pictures
     {
         echo "mode: $mode"
         echo "command: $invocation"
