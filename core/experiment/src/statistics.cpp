@@ -95,6 +95,23 @@ Interval bootstrap_mean_interval(std::span<const double> values, const Bootstrap
     return {quantile_of_sorted(means, tail), quantile_of_sorted(means, 1.0 - tail)};
 }
 
+Interval bootstrap_interval(std::size_t n, const std::function<double(std::span<const std::size_t>)>& statistic,
+                            const BootstrapSettings& settings) {
+    if (n == 0) throw std::invalid_argument("bootstrap interval of no values");
+    if (settings.resamples < 1 || !(settings.confidence > 0 && settings.confidence < 1))
+        throw std::invalid_argument("bootstrap: resamples must be positive and confidence in (0, 1)");
+    Rng rng(settings.seed);
+    std::vector<double> values(static_cast<std::size_t>(settings.resamples));
+    std::vector<std::size_t> resample(n);
+    for (auto& v : values) {
+        for (auto& i : resample) i = static_cast<std::size_t>(rng.below(n));
+        v = statistic(resample);
+    }
+    std::sort(values.begin(), values.end());
+    const double tail = (1.0 - settings.confidence) / 2.0;
+    return {quantile_of_sorted(values, tail), quantile_of_sorted(values, 1.0 - tail)};
+}
+
 WilcoxonResult wilcoxon_signed_rank(std::span<const double> differences) {
     std::vector<double> nonzero;
     for (double d : differences)

@@ -6,7 +6,9 @@
 // than point means (Agarwal et al. 2021, "Deep RL at the Edge of the
 // Statistical Precipice"). Every function is deterministic: the bootstrap
 // draws from a fixed seed with ebnn::Rng, identical on every platform.
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 
 namespace ebnn::experiment {
@@ -34,6 +36,14 @@ double median(std::span<const double> values);  ///< 0 values: throws std::inval
 /// The bootstrap interval of the mean of `values` (at least one value; one
 /// value, or all equal: the interval is that value).
 Interval bootstrap_mean_interval(std::span<const double> values, const BootstrapSettings& settings = {});
+
+/// The percentile bootstrap of any statistic of `n` items (n >= 1): each
+/// resample is n indices drawn with replacement, in the same order of draws
+/// as bootstrap_mean_interval (so the mean gives the same interval). For
+/// statistics that are not a mean of per-item values, e.g. a ratio of means
+/// over paired runs.
+Interval bootstrap_interval(std::size_t n, const std::function<double(std::span<const std::size_t>)>& statistic,
+                            const BootstrapSettings& settings = {});
 
 /// The two-sided Wilcoxon signed-rank test of "the differences are
 /// symmetric about 0". Zero differences are dropped (Wilcoxon's method);

@@ -1,0 +1,28 @@
+#pragma once
+// The rows of `ebnn claims` as files and text: claims.csv (one row per
+// variant x baseline, columns documented in docs/statistics.md), a Markdown
+// table for a README and the table printed on stdout.
+#include <string>
+#include <vector>
+
+#include "ebnn/experiment/claims.hpp"
+
+namespace ebnn::experiment {
+
+/// The CSV header line's columns, in order (stable: scripts read them by name).
+const std::vector<std::string>& claims_csv_columns();
+
+/// Header and one line per row; numbers at full precision, empty where a
+/// value does not apply (no Wilcoxon test for a ratio, no reached count
+/// for a measure without levels).
+std::string claims_csv(const std::vector<ClaimRow>& rows);
+
+/// One Markdown table: figure, claim, variant, baseline, statistic [CI],
+/// paired difference [CI], p, verdict.
+std::string claims_markdown(const std::vector<ClaimRow>& rows);
+
+/// The table printed by the command: claim id, variant, baseline, the
+/// comparison with its interval, p and the verdict.
+std::string claims_text(const std::vector<ClaimRow>& rows);
+
+}  // namespace ebnn::experiment

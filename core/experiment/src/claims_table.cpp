@@ -1,0 +1,124 @@
+#include "ebnn/experiment/claims_table.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace ebnn::experiment {
+
+namespace {
+
+std::string csv_text(const std::string& text) {
+    if (text.find_first_of(",\"\n") == std::string::npos) return text;
+    std::string out = "\"";
+    for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return out + "\"";
+}
+
+std::string number(double x) { return fmt::format("{}", x); }
+
+const char* comparison_name(const ClaimRow& r) {
+    return r.ratio ? "ratio" : r.against_reference ? "difference_from_reference" : "difference";
+}
+
+// Three significant-looking digits for success rates, fewer decimals for
+// episode and example counts.
+std::string shown(double x) {
+    const double a = std::abs(x);
+    if (a >= 100) return fmt::format("{:.0f}", x);
+    if (a >= 10) return fmt::format("{:.1f}", x);
+    return fmt::format("{:.3f}", x);
+}
+
+std::string with_ci(const Estimate& e) {
+    return fmt::format("{} [{}, {}]", shown(e.value), shown(e.ci.lo), shown(e.ci.hi));
+}
+
+std::string reached(const std::optional<int>& n, int runs) {
+    return n ? fmt::format(" ({}/{} reached)", *n, runs) : std::string();
+}
+
+std::string p_text(const ClaimRow& r) { return r.test ? fmt::format("{:.3g}", r.test->p_value) : "-"; }
+
+std::string comparison_text(const ClaimRow& r) {
+    if (r.ratio)
+        return fmt::format("ratio {}{}", with_ci(r.comparison),
+                           r.null_value != 1.0 ? fmt::format(" (vs {})", shown(r.null_value)) : std::string());
+    return fmt::format("{}{}", r.comparison.value >= 0 ? "+" : "", with_ci(r.comparison));
+}
+
+std::string markdown_cell(std::string text) {
+    std::string out;
+    for (char c : text) out += c == '|' ? std::string("\\|") : c == '\n' ? std::string(" ") : std::string(1, c);
+    return out;
+}
+
+}  // namespace
+
+const std::vector<std::string>& claims_csv_columns() {
+    static const std::vector<std::string> columns{
+        "claim_id",        "figure",           "source",          "claim",           "run",
+        "measure",         "expect",           "margin",          "variant",         "baseline",
+        "variant_runs",    "variant_mean",     "variant_ci95_lo", "variant_ci95_hi", "variant_reached",
+        "baseline_runs",   "baseline_mean",    "baseline_ci95_lo", "baseline_ci95_hi", "baseline_reached",
+        "comparison",      "pairs",            "estimate",        "estimate_ci95_lo", "estimate_ci95_hi",
+        "null_value",      "wilcoxon_p",       "wilcoxon_method", "verdict"};
+    return columns;
+}
+
+std::string claims_csv(const std::vector<ClaimRow>& rows) {
+    std::string out = fmt::format("{}\n", fmt::join(claims_csv_columns(), ","));
+    for (const auto& r : rows) {
+        const Claim& c = *r.claim;
+        const auto opt = [](const std::optional<int>& n) { return n ? std::to_string(*n) : std::string(); };
+        std::vector<std::string> cells{
+            csv_text(c.id), csv_text(c.figure), csv_text(c.source), csv_text(c.claim), csv_text(c.run),
+            csv_text(describe(c.measure)), to_string(c.expect), number(c.margin), csv_text(r.variant),
+            csv_text(r.baseline), std::to_string(r.variant_runs), number(r.variant_value.value),
+            number(r.variant_value.ci.lo), number(r.variant_value.ci.hi), opt(r.variant_reached),
+            r.against_reference ? std::string() : std::to_string(r.baseline_runs), number(r.baseline_value.value),
+            number(r.baseline_value.ci.lo), number(r.baseline_value.ci.hi), opt(r.baseline_reached),
+            comparison_name(r), std::to_string(r.pairs), number(r.comparison.value), number(r.comparison.ci.lo),
+            number(r.comparison.ci.hi), number(r.null_value), r.test ? number(r.test->p_value) : std::string(),
+            r.test ? to_string(r.test->method) : std::string(), to_string(r.verdict)};
+        out += fmt::format("{}\n", fmt::join(cells, ","));
+    }
+    return out;
+}
+
+std::string claims_markdown(const std::vector<ClaimRow>& rows) {
+    std::string out =
+        "| figure | claim | variant | baseline | statistic [95 % CI] | paired difference [95 % CI] | p | verdict |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+    for (const auto& r : rows) {
+        const Claim& c = *r.claim;
+        const std::string claim = fmt::format("{} ({}; {}, expect {}{})", c.claim, c.source, describe(c.measure),
+                                              to_string(c.expect), fmt::format(", margin {}", c.margin));
+        const std::string statistic =
+            with_ci(r.variant_value) + reached(r.variant_reached, r.variant_runs) + " vs " +
+            (r.against_reference ? shown(r.baseline_value.value)
+                                 : with_ci(r.baseline_value) + reached(r.baseline_reached, r.baseline_runs));
+        out += fmt::format("| {} | {} | {} | {} | {} | {} ({} pairs) | {} | {} |\n", markdown_cell(c.figure),
+                           markdown_cell(claim), markdown_cell(r.variant), markdown_cell(r.baseline),
+                           markdown_cell(statistic), comparison_text(r), r.pairs, p_text(r), to_string(r.verdict));
+    }
+    return out;
+}
+
+std::string claims_text(const std::vector<ClaimRow>& rows) {
+    std::size_t id_w = 8, v_w = 7, b_w = 8;
+    for (const auto& r : rows) {
+        id_w = std::max(id_w, r.claim->id.size());
+        v_w = std::max(v_w, r.variant.size());
+        b_w = std::max(b_w, r.baseline.size());
+    }
+    std::string out = fmt::format("  {:<{}} {:<{}} {:<{}} {:>5} {:>34} {:>8}  {}\n", "claim", id_w, "variant", v_w,
+                                  "baseline", b_w, "pairs", "difference (ratio) [95% interval]", "p", "verdict");
+    for (const auto& r : rows)
+        out += fmt::format("  {:<{}} {:<{}} {:<{}} {:>5} {:>34} {:>8}  {}\n", r.claim->id, id_w, r.variant, v_w,
+                           r.baseline, b_w, r.pairs, comparison_text(r), p_text(r), to_string(r.verdict));
+    return out;
+}
+
+}  // namespace ebnn::experiment

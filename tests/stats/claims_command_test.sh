@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# `ebnn claims` end to end: a tiny real run (examples/configs/quick.json cut
+# to 4 episodes, 3 seeds, a 20-example domain theory, one test world), then
+# the claims command on it: the CSV (its header, one row per variant x
+# baseline and per reference, ratios without p), the Markdown table, and
+# exit code 2 with the file and JSON path for a bad claims file, a missing
+# variant, an incomplete run folder and a missing run folder.
+#   claims_command_test.sh EBNN
+set -euo pipefail
+ebnn=${1:?usage: claims_command_test.sh EBNN}
+src=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+work=$(mktemp -d "${TMPDIR:-/tmp}/ebnn-claims-test.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$ebnn" run "$src/examples/configs/quick.json" --out "$work/runs/quick" --quiet --threads 1 \
+    --episodes 4 --seeds 1,2,3 \
+    --set domain_theory.examples_per_action=20 --set domain_theory.test_examples_per_action=20 \
+    --set domain_theory.params.epochs=2 --set evaluation.test_starts=5 \
+    --set 'evaluation.conditions=[{"name":"far goal","params":{"goal":{"center":[8,2]}}}]' > /dev/null ||
+    fail "ebnn run"
+
+cat > "$work/claims.json" <<'JSON'
+{"claims": [
+  {"id": "faster", "figure": "Fig. 13", "source": "Thrun 1995, Fig. 13", "claim": "EBNN learns faster",
+   "run": "quick", "variants": ["EBNN (LOB*)"], "baselines": ["induction"],
+   "measure": {"name": "mean_test_success"}, "expect": "greater"},
+  {"id": "reach", "figure": "Fig. 13", "source": "Mitchell 1997, ch. 12", "claim": "fewer episodes to 50 %",
+   "run": "quick", "variants": ["EBNN (LOB*)"], "baselines": ["induction"],
+   "measure": {"name": "episodes_to_level", "level": 0.5, "window": 1}, "expect": "less", "margin": 1, "reference": 4},
+  {"id": "speedup", "figure": "Fig. 16", "source": "Thrun 1995, Fig. 16", "claim": "speed-up > 1",
+   "run": "quick", "variants": ["EBNN (LOB*)"], "baselines": ["induction"],
+   "measure": {"name": "speedup", "levels": [0.2, 0.5]}, "expect": "greater"},
+  {"id": "far-goal", "figure": "Sec. 4.2", "source": "Thrun 1995, Sec. 4.2", "claim": "> 10 % elsewhere",
+   "run": "quick", "variants": ["EBNN (LOB*)", "induction"], "reference": 0.1,
+   "measure": {"name": "condition_success", "condition": "far goal"}, "expect": "greater"}
+]}
+JSON
+"$ebnn" claims "$work/claims.json" --runs "$work/runs" --out "$work/claims.csv" --markdown "$work/claims.md" \
+    > "$work/out.txt" || fail "ebnn claims: $(cat "$work/out.txt")"
+header=$(head -1 "$work/claims.csv")
+[[ $header == claim_id,figure,source,claim,run,measure,expect,margin,variant,baseline,variant_runs,variant_mean,* ]] ||
+    fail "CSV header: $header"
+# faster 1, reach 1 + 1 reference, speedup 1, far-goal 2 references.
+(( $(wc -l < "$work/claims.csv") == 7 )) || fail "rows: $(cat "$work/claims.csv")"
+grep -q '^speedup,.*,ratio,3,' "$work/claims.csv" || fail "speed-up row: $(grep ^speedup "$work/claims.csv")"
+grep -q '^reach,.*,"episodes_to_level(level=0.5,window=1)",less,1,' "$work/claims.csv" || fail "measure column"
+grep -q '^far-goal,.*,induction,= 0.1,3,' "$work/claims.csv" || fail "reference row: $(cat "$work/claims.csv")"
+awk -F, 'NR > 1 { v = $NF; if (v != "holds" && v != "does not hold" && v != "inconclusive") exit 1 }' \
+    "$work/claims.csv" || fail "verdict column"
+grep -q '^| figure | claim | variant | baseline | statistic \[95 % CI\] | paired difference \[95 % CI\] | p | verdict |$' \
+    "$work/claims.md" || fail "Markdown header: $(head -1 "$work/claims.md")"
+(( $(grep -c '^|' "$work/claims.md") == 8 )) || fail "Markdown rows: $(cat "$work/claims.md")"
+grep -q 'faster' "$work/out.txt" || fail "printed table: $(cat "$work/out.txt")"
+! ls -a "$work" | grep -q tmp || fail "temporary file left behind"
+
+refused() {  # refused NEEDLE ARGS...: exit code 2 and NEEDLE on stderr
+    local needle=$1; shift
+    set +e
+    "$ebnn" claims "$@" 2> "$work/err" > /dev/null; local rc=$?
+    set -e
+    (( rc == 2 )) || fail "exit $rc for $*: $(cat "$work/err")"
+    grep -qF -- "$needle" "$work/err" || fail "no '$needle' in: $(cat "$work/err")"
+}
+sed 's/"expect": "greater"}/"expect": "bigger"}/' "$work/claims.json" > "$work/bad.json"
+refused "bad.json: does not match its schema" "$work/bad.json" --runs "$work/runs" --out "$work/x.csv"
+refused "at /claims/0/expect" "$work/bad.json" --runs "$work/runs" --out "$work/x.csv"
+sed 's/"baselines": \["induction"\],/"baselines": ["induction (tuned)"],/' "$work/claims.json" > "$work/tuned.json"
+refused "tuned.json: /claims/0/baselines/0: run folder $work/runs/quick has no variant 'induction (tuned)'" \
+    "$work/tuned.json" --runs "$work/runs" --out "$work/x.csv"
+refused "claims.json: /claims/0/run: $work/elsewhere/quick: not a run folder" \
+    "$work/claims.json" --runs "$work/elsewhere" --out "$work/x.csv"
+cp -r "$work/runs/quick" "$work/runs/half"
+sed -i 's/"state": "complete"/"state": "running"/' "$work/runs/half/status.json"
+sed 's/"run": "quick"/"run": "half"/' "$work/claims.json" > "$work/half.json"
+refused "half: the run is not complete (status.json says 'running'" "$work/half.json" --runs "$work/runs" --out "$work/x.csv"
+[[ ! -e $work/x.csv ]] || fail "a refused claims file wrote its CSV"
+echo "claims_command_test: ok"
