@@ -4,7 +4,8 @@
 # the claims command on it: the CSV (its header, one row per variant x
 # baseline and per reference, ratios without p), the Markdown table, and
 # exit code 2 with the file and JSON path for a bad claims file, a missing
-# variant, an incomplete run folder and a missing run folder.
+# variant, an incomplete run folder and a missing run folder. The speed-up
+# and the examples to a level agree with examples/paper/summarize.sh's.
 #   claims_command_test.sh EBNN
 set -euo pipefail
 ebnn=${1:?usage: claims_command_test.sh EBNN}
@@ -75,4 +76,31 @@ sed -i 's/"state": "complete"/"state": "running"/' "$work/runs/half/status.json"
 sed 's/"run": "quick"/"run": "half"/' "$work/claims.json" > "$work/half.json"
 refused "half: the run is not complete (status.json says 'running'" "$work/half.json" --runs "$work/runs" --out "$work/x.csv"
 [[ ! -e $work/x.csv ]] || fail "a refused claims file wrote its CSV"
+
+# The same numbers as summarize.sh (fig16.csv, fig15-reach.csv) on a run
+# named like the paper's, where the two variants learn differently.
+"$ebnn" run "$src/examples/configs/quick.json" --out "$work/paper/fig15" --quiet --threads 1 \
+    --episodes 8 --seeds 1,2,3 \
+    --set domain_theory.examples_per_action=20 --set domain_theory.test_examples_per_action=20 \
+    --set domain_theory.params.epochs=2 --set evaluation.test_starts=5 \
+    --set 'variants=[{"name":"induction","arbitration":{"policy":"induction"}},{"name":"EBNN n=20","arbitration":{"policy":"static","alpha":1}}]' \
+    > /dev/null || fail "ebnn run fig15"
+bash "$src/examples/paper/summarize.sh" "$work/paper" "$work/tables" > /dev/null || fail "summarize.sh"
+cat > "$work/speedup.json" <<'JSON'
+{"claims": [
+  {"id": "s", "figure": "Fig. 16", "source": "Fig. 16", "claim": "speed-up", "run": "fig15",
+   "variants": ["EBNN n=20"], "baselines": ["induction"], "measure": {"name": "speedup"}, "expect": "greater"},
+  {"id": "x", "figure": "Fig. 16", "source": "Fig. 16", "claim": "examples", "run": "fig15",
+   "variants": ["EBNN n=20"], "baselines": ["induction"], "measure": {"name": "examples_to_level", "level": 0.2},
+   "expect": "less"}
+]}
+JSON
+"$ebnn" claims "$work/speedup.json" --runs "$work/paper" --out "$work/speedup.csv" > /dev/null || fail "claims speed-up"
+# Counted from the end: estimate is 7th last, variant_mean 18th last (the measure column may hold commas).
+ours=$(awk -F, '/^s,/ { printf "%.3f", $(NF - 6) }' "$work/speedup.csv")
+theirs=$(awk -F, '$1 == 20 { print $NF }' "$work/tables/fig16.csv")
+[[ -n $ours && $ours == "$theirs" ]] || fail "speed-up $ours, summarize.sh $theirs"
+ours=$(awk -F, '/^x,/ { printf "%.1f", $(NF - 17) }' "$work/speedup.csv")
+theirs=$(awk -F, '$1 == "EBNN n=20" && $2 == "0.2" { print $6 }' "$work/tables/fig15-reach.csv")
+[[ -n $ours && $ours == "$theirs" ]] || fail "examples to 0.2: $ours, summarize.sh $theirs"
 echo "claims_command_test: ok"

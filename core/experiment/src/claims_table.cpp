@@ -22,17 +22,16 @@ const char* comparison_name(const ClaimRow& r) {
     return r.ratio ? "ratio" : r.against_reference ? "difference_from_reference" : "difference";
 }
 
-// Three significant-looking digits for success rates, fewer decimals for
-// episode and example counts.
-std::string shown(double x) {
-    const double a = std::abs(x);
-    if (a >= 100) return fmt::format("{:.0f}", x);
-    if (a >= 10) return fmt::format("{:.1f}", x);
-    return fmt::format("{:.3f}", x);
-}
+// Decimals for a number of this size: three for success rates and RMS,
+// fewer for episode and example counts.
+int decimals(double magnitude) { return magnitude >= 100 ? 0 : magnitude >= 10 ? 1 : 3; }
 
+std::string shown(double x) { return fmt::format("{:.{}f}", x, decimals(std::abs(x))); }
+
+// A value and its interval, all three with the same decimals.
 std::string with_ci(const Estimate& e) {
-    return fmt::format("{} [{}, {}]", shown(e.value), shown(e.ci.lo), shown(e.ci.hi));
+    const int d = decimals(std::max({std::abs(e.value), std::abs(e.ci.lo), std::abs(e.ci.hi)}));
+    return fmt::format("{:.{}f} [{:.{}f}, {:.{}f}]", e.value, d, e.ci.lo, d, e.ci.hi, d);
 }
 
 std::string reached(const std::optional<int>& n, int runs) {
@@ -99,9 +98,10 @@ std::string claims_markdown(const std::vector<ClaimRow>& rows) {
             with_ci(r.variant_value) + reached(r.variant_reached, r.variant_runs) + " vs " +
             (r.against_reference ? shown(r.baseline_value.value)
                                  : with_ci(r.baseline_value) + reached(r.baseline_reached, r.baseline_runs));
-        out += fmt::format("| {} | {} | {} | {} | {} | {} ({} pairs) | {} | {} |\n", markdown_cell(c.figure),
+        out += fmt::format("| {} | {} | {} | {} | {} | {} ({} {}) | {} | {} |\n", markdown_cell(c.figure),
                            markdown_cell(claim), markdown_cell(r.variant), markdown_cell(r.baseline),
-                           markdown_cell(statistic), comparison_text(r), r.pairs, p_text(r), to_string(r.verdict));
+                           markdown_cell(statistic), comparison_text(r), r.pairs,
+                           r.against_reference ? "runs" : "pairs", p_text(r), to_string(r.verdict));
     }
     return out;
 }
