@@ -42,23 +42,31 @@ double top_level(const ClaimMeasure& m) {
     return m.kind == Kind::speedup ? *std::max_element(m.levels.begin(), m.levels.end()) : m.level;
 }
 
-// Mean examples to `level` over runs.
-double mean_examples(const std::vector<const RunResult*>& runs, std::span<const std::size_t> picks, double level,
-                     int window) {
-    double sum = 0;
-    for (std::size_t i : picks) sum += reach_level(*runs[i], level, window).examples;
-    return sum / static_cast<double>(picks.size());
+// Examples to each of the measure's levels, per run: [run][level].
+using ExamplesTable = std::vector<std::vector<double>>;
+
+ExamplesTable examples_table(const std::vector<const RunResult*>& runs, const ClaimMeasure& m) {
+    ExamplesTable out;
+    for (const auto* r : runs) {
+        std::vector<double> row;
+        for (double level : m.levels) row.push_back(reach_level(*r, level, m.window).examples);
+        out.push_back(std::move(row));
+    }
+    return out;
 }
 
-double speedup_of(const std::vector<const RunResult*>& variant, const std::vector<const RunResult*>& baseline,
-                  const ClaimMeasure& m, std::span<const std::size_t> picks) {
+// The speed-up over the picked pairs (indices into both tables): per level
+// mean baseline examples / mean variant examples, then the mean over levels.
+double speedup_of(const ExamplesTable& variant, const ExamplesTable& baseline, std::span<const std::size_t> picks) {
+    const std::size_t levels = variant.front().size();
     double sum = 0;
-    for (double level : m.levels) {
-        const double v = mean_examples(variant, picks, level, m.window);
-        if (!(v > 0)) throw Error(fmt::format("speedup: the variant's runs have no training steps up to level {}", level));
-        sum += mean_examples(baseline, picks, level, m.window) / v;
+    for (std::size_t l = 0; l < levels; ++l) {
+        double v = 0, b = 0;
+        for (std::size_t i : picks) v += variant[i][l], b += baseline[i][l];
+        if (!(v > 0)) throw Error("speedup: the variant's runs have no training steps up to a level");
+        sum += b / v;
     }
-    return sum / static_cast<double>(m.levels.size());
+    return sum / static_cast<double>(levels);
 }
 
 std::vector<const RunResult*> runs_of(const std::vector<RunResult>& runs, const std::string& variant) {
@@ -141,9 +149,11 @@ ClaimRow paired_row(const Claim& c, const std::string& variant, const Side& v, c
     row.pairs = static_cast<int>(pv.size());
     if (row.ratio) {
         row.null_value = c.reference.value_or(1.0);
+        // Examples per run and level once: a resample only sums them.
+        const ExamplesTable tv = examples_table(pv, c.measure), tb = examples_table(pb, c.measure);
         std::vector<std::size_t> all(pv.size());
         for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-        const auto statistic = [&](std::span<const std::size_t> picks) { return speedup_of(pv, pb, c.measure, picks); };
+        const auto statistic = [&](std::span<const std::size_t> picks) { return speedup_of(tv, tb, picks); };
         row.comparison = {statistic(all), bootstrap_interval(pv.size(), statistic, settings)};
     } else {
         row.comparison = estimate_of(differences, settings);
@@ -287,7 +297,7 @@ double speedup(const std::vector<const RunResult*>& variant, const std::vector<c
         throw std::invalid_argument("speedup: needs paired runs, as many of the variant as of the baseline");
     std::vector<std::size_t> all(variant.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-    return speedup_of(variant, baseline, measure, all);
+    return speedup_of(examples_table(variant, measure), examples_table(baseline, measure), all);
 }
 
 std::vector<ClaimRow> evaluate_claim(const Claim& c, const std::vector<RunResult>& runs, const std::string& folder,
