@@ -5,7 +5,8 @@ file(GLOB EBNN_CUP_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.
 add_library(ebnn_cup STATIC ${EBNN_CUP_SOURCES})
 add_library(ebnn::cup ALIAS ebnn_cup)
 target_include_directories(ebnn_cup PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
-target_link_libraries(ebnn_cup PUBLIC ebnn::ebl ebnn::host ebnn::testing PRIVATE fmt::fmt)
+# ebnn::experiment for its statistics (bootstrap intervals, the Wilcoxon test).
+target_link_libraries(ebnn_cup PUBLIC ebnn::ebl ebnn::host ebnn::testing ebnn::experiment PRIVATE fmt::fmt)
 target_compile_definitions(ebnn_cup PUBLIC EBNN_CUP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 # The config schema belongs to the example; the library carries it
 # (<cup_schema.hpp>), so ebnn-cup needs no schema folder wherever it runs.

@@ -55,6 +55,7 @@ CupConfig parse_config(const nlohmann::json& config, const fs::path& base_dir, c
     const auto& ex = j.at("experiment");
     for (const auto& n : ex.at("n_values")) c.n_values.push_back(n.get<std::size_t>());
     c.repeats = ex.at("repeats").get<int>();
+    c.first_repeat = ex.at("first_repeat").get<int>();
     c.chain_example = ex.at("chain_example").get<int>();
 
     std::set<std::string> names;

@@ -9,6 +9,7 @@
 #include "cup/domain_theory.hpp"
 #include "cup/horn.hpp"
 #include "ebnn/error.hpp"
+#include "ebnn/hash.hpp"
 #include "ebnn/random.hpp"
 
 namespace ebnn::cup {
@@ -50,6 +51,13 @@ TrainingSet values_only(const std::vector<CupObject>& objects) {
     return data;
 }
 
+std::uint64_t training_data_hash(const TrainingSet& data) {
+    const auto bytes = [](const Matrix& m) {
+        return std::string_view(reinterpret_cast<const char*>(m.data()), static_cast<std::size_t>(m.size()) * sizeof(double));
+    };
+    return fnv1a(bytes(data.targets), fnv1a(bytes(data.inputs)));
+}
+
 double add_explanation_slopes(TrainingSet& data, const DomainTheory& theory, const ArbitrationPolicy& policy) {
     data.allocate_slopes();
     double alpha_sum = 0.0;
@@ -73,6 +81,7 @@ namespace {
 Summary summarize(const std::vector<double>& v) {
     Summary s;
     if (v.empty()) return s;
+    s.ci95 = experiment::bootstrap_mean_interval(v);
     for (double x : v) s.mean += x;
     s.mean /= static_cast<double>(v.size());
     if (v.size() > 1) {
@@ -85,10 +94,15 @@ Summary summarize(const std::vector<double>& v) {
 
 struct Samples {
     std::vector<double> accuracy, rms, alpha;
+    std::vector<RepeatResult> repeats;
     void add(const Metrics& m, double a) {
         accuracy.push_back(m.accuracy);
         rms.push_back(m.rms);
         alpha.push_back(a);
+    }
+    void add(const RepeatResult& r) {
+        add(r.metrics, r.alpha);
+        repeats.push_back(r);
     }
 };
 
@@ -124,7 +138,9 @@ ExperimentResults run_experiment(const CupConfig& config, PluginRegistry& regist
     std::map<std::pair<std::string, std::size_t>, Samples> samples;
     std::map<std::string, Samples> theory_samples;
     for (int r = 0; r < config.repeats; ++r) {
-        const std::uint64_t seed = derive_seed(config.seed, "repeat-" + std::to_string(r));
+        // Repeat k's seed depends on k alone (k - 1 keeps the seeds repeats 1, 2, ... always had).
+        const int repeat = config.first_repeat + r;
+        const std::uint64_t seed = derive_seed(config.seed, "repeat-" + std::to_string(repeat - 1));
         NeuralDomainTheory strong, weak;
         if (need_strong) {
             strong = train_domain_theory(registry, config.domain_theory, config.strong_examples,
@@ -156,10 +172,13 @@ ExperimentResults run_experiment(const CupConfig& config, PluginRegistry& regist
             // Same initial weights for every method at this (repeat, n).
             const ApproximatorSpec spec{kInputCount, 1, config.target_net.params,
                                         derive_seed(seed, "target-init-" + std::to_string(n))};
+            const auto record = [&](const DifferentiableModel& f, const TrainingSet& data, double alpha) {
+                return RepeatResult{repeat, evaluate(f, test), alpha, training_data_hash(data), spec.seed};
+            };
             {
                 auto f = registry.create_approximator(config.target_net.approximator, spec, "target");
                 f->fit(values);
-                samples[{"backprop", n}].add(evaluate(*f, test), 0.0);
+                samples[{"backprop", n}].add(record(*f, values, 0.0));
             }
             for (std::size_t k = 0; k < config.scenarios.size(); ++k) {
                 const auto& scenario = config.scenarios[k];
@@ -171,17 +190,19 @@ ExperimentResults run_experiment(const CupConfig& config, PluginRegistry& regist
                     throw ConfigError("target: approximator \"" + config.target_net.approximator +
                                       "\" does not fit slopes; EBNN needs one that does");
                 f->fit(data);
-                samples[{scenario.name, n}].add(evaluate(*f, test), mean_alpha);
+                samples[{scenario.name, n}].add(record(*f, data, mean_alpha));
             }
         }
-        if (progress) *progress << fmt::format("  repeat {}/{} done\n", r + 1, config.repeats) << std::flush;
+        if (progress)
+            *progress << fmt::format("  repeat {} done ({}/{})\n", repeat, r + 1, config.repeats) << std::flush;
     }
 
     ExperimentResults results;
     for (const auto& method : methods)
         for (std::size_t n : config.n_values) {
             const auto& s = samples.at({method, n});
-            results.rows.push_back({method, n, summarize(s.accuracy), summarize(s.rms), summarize(s.alpha)});
+            results.rows.push_back(
+                {method, n, summarize(s.accuracy), summarize(s.rms), summarize(s.alpha), s.repeats});
         }
     // The built-in theories first, then those from rule files in scenario order.
     std::vector<std::string> theories;

@@ -57,6 +57,9 @@ struct CupConfig {
 
     std::vector<std::size_t> n_values;
     int repeats = 1;
+    /// Repeat numbers run: first_repeat ... first_repeat + repeats - 1; repeat k's
+    /// seed depends on k alone, so a later range never reuses an earlier one's data.
+    int first_repeat = 1;
     std::vector<Scenario> scenarios;
     int chain_example = 1;  ///< the Fig. 1(a) example whose chain slopes are printed
 };

@@ -10,6 +10,7 @@
 #include "cup/config.hpp"
 #include "cup/features.hpp"
 #include "ebnn/arbitration.hpp"
+#include "ebnn/experiment/statistics.hpp"
 #include "ebnn/explanation.hpp"
 #include "ebnn/registry.hpp"
 #include "ebnn/training_set.hpp"
@@ -33,6 +34,9 @@ Metrics evaluate(const DifferentiableModel& model, const TestSet& test);
 /// Values only: inputs and is_cup codes.
 TrainingSet values_only(const std::vector<CupObject>& objects);
 
+/// FNV-1a over the bytes of `data`'s inputs and value targets (RepeatResult::training_data).
+std::uint64_t training_data_hash(const TrainingSet& data);
+
 /// EBNN's explain and analyze steps for every example of `data`: the domain
 /// theory explains the example (delta_i, its error against the observed
 /// label), the analysis gives the slope target (theory.slope, the Jacobian of
@@ -42,13 +46,27 @@ double add_explanation_slopes(TrainingSet& data, const DomainTheory& theory, con
 
 struct Summary {
     double mean = 0.0;
-    double sd = 0.0;  ///< sample standard deviation over repeats (0 for one)
+    double sd = 0.0;                 ///< sample standard deviation over repeats (0 for one)
+    experiment::Interval ci95;       ///< 95 % percentile-bootstrap interval of the mean (statistics.hpp)
+};
+
+/// One repeat's outcome for one method at one n, kept so that methods can be
+/// compared repeat by repeat (paired.hpp).
+struct RepeatResult {
+    int repeat = 0;  ///< repeat number (config.first_repeat ...), which fixes its seed
+    Metrics metrics;
+    double alpha = 0.0;
+    /// FNV-1a of the training inputs and value targets (not the slopes): equal
+    /// for every method of one repeat and n when they saw the same objects.
+    std::uint64_t training_data = 0;
+    std::uint64_t init_seed = 0;  ///< the target net's initial-weight seed
 };
 
 struct ResultRow {
     std::string method;  ///< "backprop" or a scenario name
     std::size_t n = 0;
     Summary accuracy, rms, alpha;
+    std::vector<RepeatResult> repeats;  ///< in the order run
 };
 
 struct TheoryQuality {
@@ -70,7 +88,8 @@ struct ExperimentResults {
 std::string theory_label(const Scenario& scenario);
 
 /// Runs every repeat: trains the domain theories it needs, then for each n
-/// the backprop and EBNN target nets from identical initial weights and data.
+/// the backprop and EBNN target nets from identical initial weights and data,
+/// so that repeat k of every method is a pair (paired.hpp).
 /// `progress` (may be null) gets one line per repeat.
 ExperimentResults run_experiment(const CupConfig& config, PluginRegistry& registry, std::ostream* progress);
 
