@@ -1,0 +1,158 @@
+// Paired statistics of the cup experiment: EBNN and backprop compared repeat
+// by repeat, only over pairs trained on the same objects from the same
+// initial weights; the protocol's verdict; the claims rows.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "cup/claims.hpp"
+#include "cup/paired.hpp"
+#include "cup_test_support.hpp"
+#include "ebnn/error.hpp"
+
+using namespace ebnn;
+using namespace ebnn::cup;
+using Catch::Matchers::Contains;
+
+namespace {
+
+RepeatResult repeat(int k, double accuracy, double rms = 0.3) {
+    // Same objects and weights for every method of repeat k, different across repeats.
+    return {k, {accuracy, rms}, 0.0, 1000u + static_cast<std::uint64_t>(k), 2000u + static_cast<std::uint64_t>(k)};
+}
+
+ResultRow row(const std::string& method, std::vector<RepeatResult> repeats) {
+    ResultRow r;
+    r.method = method;
+    r.n = 4;
+    r.repeats = std::move(repeats);
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("paired differences match repeats by number, not by position") {
+    const auto ebnn = row("strong-lob", {repeat(1, 0.90), repeat(2, 0.80), repeat(3, 0.70)});
+    // Backprop's repeats in another order, and one EBNN lacks (left out).
+    const auto backprop = row("backprop", {repeat(4, 0.10), repeat(3, 0.60), repeat(2, 0.75), repeat(1, 0.50)});
+    const auto d = paired_difference(ebnn, backprop, Measure::accuracy);
+    const std::vector<double> expected{0.40, 0.05, 0.10};  // repeats 1, 2, 3
+    CHECK(d.pairs == 3);
+    CHECK(d.mean == Approx((0.40 + 0.05 + 0.10) / 3));
+    const auto ci = experiment::bootstrap_mean_interval(expected);
+    CHECK(d.ci95.lo == Approx(ci.lo));
+    CHECK(d.ci95.hi == Approx(ci.hi));
+    CHECK(d.wilcoxon.p_value == Approx(experiment::wilcoxon_signed_rank(expected).p_value));
+    CHECK(d.wilcoxon.w_plus == Approx(6.0));  // all three positive
+    // Swapping the roles negates every difference.
+    CHECK(paired_difference(backprop, ebnn, Measure::accuracy).mean == Approx(-d.mean));
+    CHECK(paired_difference(ebnn, backprop, Measure::rms).mean == Approx(0.0).margin(1e-12));
+}
+
+TEST_CASE("a pair must share its training objects and initial weights") {
+    const auto ebnn = row("strong-lob", {repeat(1, 0.9), repeat(2, 0.8)});
+    auto other_data = row("backprop", {repeat(1, 0.5), repeat(2, 0.5)});
+    other_data.repeats[1].training_data += 1;
+    CHECK_THROWS_WITH(paired_difference(ebnn, other_data, Measure::accuracy),
+                      Contains("repeat 2") && Contains("same objects"));
+    auto other_init = row("backprop", {repeat(1, 0.5), repeat(2, 0.5)});
+    other_init.repeats[0].init_seed += 1;
+    CHECK_THROWS_WITH(paired_difference(ebnn, other_init, Measure::accuracy), Contains("repeat 1"));
+    CHECK_THROWS_WITH(paired_difference(ebnn, row("backprop", {repeat(3, 0.5)}), Measure::accuracy),
+                      Contains("no repeat in common"));
+    CHECK_THROWS_WITH(paired_difference(row("x", {repeat(1, 0.5), repeat(1, 0.6)}), ebnn, Measure::accuracy),
+                      Contains("repeat 1 appears twice"));
+}
+
+TEST_CASE("the verdict on 'greater' follows the protocol at its boundaries") {
+    CHECK(verdict_greater({0.001, 0.3}) == Verdict::holds);
+    CHECK(verdict_greater({0.01, 0.04}) == Verdict::holds);  // above 0 is tested first
+    CHECK(verdict_greater({-0.3, -0.001}) == Verdict::does_not_hold);
+    CHECK(verdict_greater({-0.05, 0.05}) == Verdict::does_not_hold);  // within +-0.05
+    CHECK(verdict_greater({0.0, 0.2}) == Verdict::inconclusive);       // touches 0
+    CHECK(verdict_greater({-0.051, 0.01}) == Verdict::inconclusive);
+    CHECK(verdict_greater({-0.01, 0.051}) == Verdict::inconclusive);
+    CHECK(verdict_greater({-0.01, 0.2}, 0.25) == Verdict::does_not_hold);
+    CHECK(std::string(to_string(Verdict::does_not_hold)) == "does not hold");
+}
+
+TEST_CASE("in the experiment every method of a repeat sees the same objects, and repeat k's seed is k's alone") {
+    auto j = test::small_config();
+    j["experiment"]["n_values"] = {3, 6};
+    j["experiment"]["repeats"] = 3;
+    PluginRegistry registry;
+    const auto all = run_experiment(test::parse(j), registry, nullptr);
+    j["experiment"]["first_repeat"] = 2;
+    j["experiment"]["repeats"] = 2;
+    const auto later = run_experiment(test::parse(j), registry, nullptr);
+
+    for (std::size_t n : {3, 6}) {
+        const auto& base = all.at("backprop", n);
+        REQUIRE(base.repeats.size() == 3);
+        std::set<std::uint64_t> data;
+        for (std::size_t i = 0; i < 3; ++i) {
+            CHECK(base.repeats[i].repeat == static_cast<int>(i) + 1);
+            data.insert(base.repeats[i].training_data);
+        }
+        CHECK(data.size() == 3);  // each repeat draws its own objects
+        for (const char* method : {"strong-lob", "weak-lob"}) {
+            const auto& r = all.at(method, n);
+            REQUIRE(r.repeats.size() == 3);
+            for (std::size_t i = 0; i < 3; ++i) {
+                INFO(method << " n = " << n << " repeat " << i + 1);
+                CHECK(r.repeats[i].repeat == base.repeats[i].repeat);
+                CHECK(r.repeats[i].training_data == base.repeats[i].training_data);  // slopes are not hashed
+                CHECK(r.repeats[i].init_seed == base.repeats[i].init_seed);
+            }
+            CHECK(paired_difference(r, base, Measure::accuracy).pairs == 3);
+        }
+        // Repeats 2 and 3 run alone give what they gave as part of 1-3.
+        for (const char* method : {"backprop", "strong-lob"}) {
+            const auto& l = later.at(method, n).repeats;
+            REQUIRE(l.size() == 2);
+            for (std::size_t i = 0; i < 2; ++i) {
+                const auto& a = all.at(method, n).repeats[i + 1];
+                CHECK(l[i].repeat == a.repeat);
+                CHECK(l[i].training_data == a.training_data);
+                CHECK(l[i].metrics.accuracy == a.metrics.accuracy);
+            }
+        }
+    }
+    const auto paired = paired_vs_backprop(all);
+    CHECK(paired.size() == 4);  // two scenarios x two n
+    for (const auto& p : paired) CHECK(p.accuracy.pairs == 3);
+}
+
+TEST_CASE("the claims rows cover the strong-theory LOB* scenario at every n, with the claims table's columns") {
+    auto j = test::small_config();
+    const CupConfig config = test::parse(j);
+    ExperimentResults results;
+    for (const std::string method : {"backprop", "strong-lob", "weak-lob"})
+        for (std::size_t n : {4, 8}) {
+            const double acc = method == "backprop" ? 0.6 : method == "strong-lob" ? 0.8 : 0.62;
+            auto r = row(method, {});
+            r.n = n;
+            for (int k = 1; k <= 10; ++k) r.repeats.push_back(repeat(k, acc + 0.01 * (k % 3)));
+            r.accuracy.mean = acc + 0.01;
+            r.accuracy.ci95 = {acc, acc + 0.02};
+            results.rows.push_back(r);
+        }
+    const std::string csv = claims_csv(results, paired_vs_backprop(results), config);
+    std::istringstream lines(csv);
+    std::vector<std::string> rows;
+    for (std::string line; std::getline(lines, line);) rows.push_back(line);
+    REQUIRE(rows.size() == 3);  // header, strong-lob at n = 4 and 8; weak-lob is not the claim
+    CHECK(rows[0] ==
+          "id,figure,source,claim,variant,measure,baseline,value,value_lo,value_hi,baseline_value,difference,diff_lo,"
+          "diff_hi,wilcoxon_p,pairs,verdict");
+    CHECK(rows[1].rfind("cup-strong-lob-n4,cup (Mitchell & Thrun 1993),"
+                        "\"Mitchell & Thrun 1993; Mitchell, Machine Learning, ch. 12\","
+                        "EBNN is more accurate than induction at small n,EBNN (LOB*),accuracy n=4,induction,"
+                        "0.810000,0.800000,0.820000,0.610000,0.200000,0.200000,0.200000,",
+                        0) == 0);
+    CHECK_THAT(rows[1], Catch::Matchers::EndsWith(",10,holds"));
+    CHECK_THAT(rows[2], Catch::Matchers::StartsWith("cup-strong-lob-n8,"));
+}
