@@ -54,16 +54,22 @@ TEST_CASE("ebnn writes the resolved config, the chain, the table and the CSV") {
     const fs::path dir = fresh_dir("ebnn");
     std::ostringstream out;
     run_ebnn_command(tiny_config(dir), out);
-    for (const char* f : {"config.json", "chain.txt", "results.txt", "results.csv", "results.gp"})
+    for (const char* f : {"config.json", "chain.txt", "results.txt", "results.csv", "paired.csv", "repeats.csv",
+                          "claims.csv", "results.gp"})
         CHECK(fs::exists(dir / f));
     const auto config = ebnn::load_json_file(dir / "config.json");
     CHECK(config.at("experiment").at("repeats") == 1);
     // The plugin's own defaults are recorded too.
     CHECK(config.at("target").at("network").at("params").contains("patience"));
     const std::string csv = ebnn::read_file(dir / "results.csv");
-    CHECK(csv.find("method,n,accuracy_mean") == 0);
+    CHECK(csv.find("method,n,repeats,accuracy_mean,accuracy_sd,accuracy_ci95_lo,accuracy_ci95_hi,") == 0);
     CHECK(csv.find("\nbackprop,2,") != std::string::npos);
     CHECK(csv.find("\nstrong-lob,2,") != std::string::npos);
+    const std::string paired = ebnn::read_file(dir / "paired.csv");
+    CHECK(paired.find("method,baseline,n,pairs,accuracy_difference,") == 0);
+    CHECK(paired.find("\nweak-lob,backprop,2,1,") != std::string::npos);
+    CHECK(ebnn::read_file(dir / "claims.csv").find("\ncup-strong-lob-n2,") != std::string::npos);
+    CHECK(ebnn::read_file(dir / "results.txt").find("strong-lob - backprop (1 pairs)") != std::string::npos);
     CHECK(ebnn::read_file(dir / "chain.txt").find("largest |slope - central finite difference") != std::string::npos);
     fs::remove_all(dir);
 }

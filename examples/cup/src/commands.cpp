@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "cup/claims.hpp"
 #include "cup/domain_theory.hpp"
 #include "cup/ebl_demo.hpp"
 #include "cup/experiment.hpp"
@@ -91,18 +92,23 @@ std::string run_ebnn_command(const CupConfig& config, std::ostream& out) {
     tee << chain.str() << "\n";
     write_file_atomically(config.output_dir / "chain.txt", chain.str());
 
-    tee << fmt::format("=== EBNN vs backprop: n = {}, {} repeat(s) ===\n",
-                       nlohmann::json(config.n_values).dump(), config.repeats);
+    tee << fmt::format("=== EBNN vs backprop: n = {}, {} ===\n", nlohmann::json(config.n_values).dump(),
+                       repeat_range(config));
     const ExperimentResults results = run_experiment(config, registry, &out);
     const std::string table = results_table(results, config);
     tee << table;
     write_file_atomically(config.output_dir / "results.txt", table);
     write_file_atomically(config.output_dir / "results.csv", results_csv(results));
+    const auto paired = paired_vs_backprop(results);
+    write_file_atomically(config.output_dir / "paired.csv", paired_csv(paired));
+    write_file_atomically(config.output_dir / "repeats.csv", repeats_csv(results));
+    write_file_atomically(config.output_dir / "claims.csv", claims_csv(results, paired, config));
     std::ostringstream log;
     const bool plotted = write_plot(config.output_dir, results, config, log);
     tee << log.str();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    tee << fmt::format("wrote {}/{{config.json, chain.txt, results.txt, results.csv, results.gp{}}} ({:.1f} s)\n",
+    tee << fmt::format("wrote {}/{{config.json, chain.txt, results.txt, results.csv, paired.csv, repeats.csv, "
+                       "claims.csv, results.gp{}}} ({:.1f} s)\n",
                        config.output_dir.string(), plotted ? ", results.png" : "", seconds);
     return tee.text();
 }

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -102,11 +103,55 @@ void method_table(std::ostringstream& t, const ExperimentResults& results, const
 
 }  // namespace
 
+std::string repeat_range(const CupConfig& config) {
+    return config.repeats == 1 ? fmt::format("repeat {}", config.first_repeat)
+                               : fmt::format("repeats {}-{}", config.first_repeat,
+                                             config.first_repeat + config.repeats - 1);
+}
+
+namespace {
+
+std::string with_ci(const Summary& s) { return fmt::format("{:.3f} [{:.3f}, {:.3f}]", s.mean, s.ci95.lo, s.ci95.hi); }
+
+std::string difference_text(const PairedDifference& d) {
+    return fmt::format("{:+.3f} [{:+.3f}, {:+.3f}] {:7.1e}", d.mean, d.ci95.lo, d.ci95.hi, d.wilcoxon.p_value);
+}
+
+// Per method and n the 95 % intervals; per scenario the paired difference from backprop.
+void interval_tables(std::ostringstream& t, const ExperimentResults& results, const CupConfig& config) {
+    const auto paired = paired_vs_backprop(results);
+    t << "\n95% intervals: percentile bootstrap of the mean over repeats; a - b: paired difference over the same "
+         "repeats\n(same training objects, same initial weights), its 95% interval and the two-sided Wilcoxon "
+         "signed-rank p;\nverdict on \"more accurate than backprop\" (examples/paper/README.md, protocol): holds if "
+         "the interval lies above 0,\ndoes not hold if below 0 or within +-0.05, else inconclusive\n";
+    t << "\nbackprop\n" << fmt::format("{:>4} | {:<20} | {:<20}\n", "n", "acc [95% CI]", "rms [95% CI]");
+    for (std::size_t n : config.n_values) {
+        const auto& r = results.at("backprop", n);
+        t << fmt::format("{:>4} | {:<20} | {:<20}\n", n, with_ci(r.accuracy), with_ci(r.rms));
+    }
+    for (const auto& s : config.scenarios) {
+        const auto first = std::find_if(paired.begin(), paired.end(), [&](const auto& p) { return p.method == s.name; });
+        t << fmt::format("\n{} - backprop ({} pairs)\n", s.name, first == paired.end() ? 0 : first->accuracy.pairs)
+          << fmt::format("{:>4} | {:<20} | {:<20} | {:<31} | {:<31} | {}\n", "n", "acc [95% CI]", "rms [95% CI]",
+                         fmt::format("{:<23} {:>7}", "acc diff [95% CI]", "p"),
+                         fmt::format("{:<23} {:>7}", "rms diff [95% CI]", "p"), "verdict");
+        for (const auto& p : paired) {
+            if (p.method != s.name) continue;
+            const auto& r = results.at(p.method, p.n);
+            t << fmt::format("{:>4} | {:<20} | {:<20} | {:<31} | {:<31} | {}\n", p.n, with_ci(r.accuracy),
+                             with_ci(r.rms), difference_text(p.accuracy), difference_text(p.rms),
+                             to_string(p.more_accurate));
+        }
+    }
+}
+
+}  // namespace
+
 std::string results_table(const ExperimentResults& results, const CupConfig& config) {
     std::ostringstream t;
-    t << fmt::format("test set: {} objects ({:.0f}% cups); mean over {} repeat(s); acc = accuracy, rms = RMS error "
+    t << fmt::format("test set: {} objects ({:.0f}% cups); mean over {} ({}); acc = accuracy, rms = RMS error "
                      "vs 0.8/0.2, alpha = mean slope weight\n",
-                     config.test_examples, 100.0 * config.positive_fraction, config.repeats);
+                     config.test_examples, 100.0 * config.positive_fraction, repeat_range(config), config.repeats);
     for (const auto& s : config.scenarios)
         t << fmt::format("  {:<14} EBNN, {}, {}\n", s.name, theory_text(theory_label(s)), s.arbitration_block.dump());
     for (const auto& q : results.theories)
@@ -117,14 +162,43 @@ std::string results_table(const ExperimentResults& results, const CupConfig& con
         if (g > 0) t << "\n";
         method_table(t, results, config, groups[g]);
     }
+    interval_tables(t, results, config);
     return t.str();
 }
 
 std::string results_csv(const ExperimentResults& results) {
-    std::string csv = "method,n,accuracy_mean,accuracy_sd,rms_mean,rms_sd,alpha_mean\n";
+    std::string csv = "method,n,repeats,accuracy_mean,accuracy_sd,accuracy_ci95_lo,accuracy_ci95_hi,"
+                      "rms_mean,rms_sd,rms_ci95_lo,rms_ci95_hi,alpha_mean\n";
     for (const auto& r : results.rows)
-        csv += fmt::format("{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", r.method, r.n, r.accuracy.mean, r.accuracy.sd,
-                           r.rms.mean, r.rms.sd, r.alpha.mean);
+        csv += fmt::format("{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", r.method, r.n,
+                           r.repeats.size(), r.accuracy.mean, r.accuracy.sd, r.accuracy.ci95.lo, r.accuracy.ci95.hi,
+                           r.rms.mean, r.rms.sd, r.rms.ci95.lo, r.rms.ci95.hi, r.alpha.mean);
+    return csv;
+}
+
+std::string paired_csv(const std::vector<PairedRow>& paired) {
+    std::string csv = "method,baseline,n,pairs";
+    for (const char* m : {"accuracy", "rms"})
+        csv += fmt::format(",{0}_difference,{0}_difference_ci95_lo,{0}_difference_ci95_hi,{0}_wilcoxon_p,"
+                           "{0}_wilcoxon_method",
+                           m);
+    csv += ",verdict_more_accurate\n";
+    for (const auto& p : paired) {
+        csv += fmt::format("{},backprop,{},{}", p.method, p.n, p.accuracy.pairs);
+        for (const auto* d : {&p.accuracy, &p.rms})
+            csv += fmt::format(",{:.6f},{:.6f},{:.6f},{:.6g},{}", d->mean, d->ci95.lo, d->ci95.hi, d->wilcoxon.p_value,
+                               experiment::to_string(d->wilcoxon.method));
+        csv += fmt::format(",{}\n", to_string(p.more_accurate));
+    }
+    return csv;
+}
+
+std::string repeats_csv(const ExperimentResults& results) {
+    std::string csv = "method,n,repeat,accuracy,rms,alpha,training_data_fnv1a,init_seed\n";
+    for (const auto& row : results.rows)
+        for (const auto& r : row.repeats)
+            csv += fmt::format("{},{},{},{:.6f},{:.6f},{:.6f},{:016x},{}\n", row.method, row.n, r.repeat,
+                               r.metrics.accuracy, r.metrics.rms, r.alpha, r.training_data, r.init_seed);
     return csv;
 }
 
@@ -153,32 +227,32 @@ bool write_plot(const fs::path& dir, const ExperimentResults& results, const Cup
         gp += block(m) + " << EOD\n";
         for (std::size_t n : config.n_values) {
             const auto& r = results.at(m, n);
-            gp += fmt::format("{} {:.6f} {:.6f} {:.6f} {:.6f}\n", n, r.accuracy.mean, r.accuracy.sd, r.rms.mean,
-                              r.rms.sd);
+            gp += fmt::format("{} {:.6f} {:.6f} {:.6f} {:.6f} {:.6f} {:.6f}\n", n, r.accuracy.mean, r.accuracy.ci95.lo,
+                              r.accuracy.ci95.hi, r.rms.mean, r.rms.ci95.lo, r.rms.ci95.hi);
         }
         gp += "EOD\n";
     }
     // One row of two panels per group of methods (method_groups); error bars:
-    // one standard deviation over repeats, each method shifted a little
+    // the 95 % bootstrap interval of the mean, each method shifted a little
     // along n so that the bars do not hide each other.
     const auto groups = method_groups(config);
     gp += fmt::format("set terminal pngcairo size 1100,{} font ',10'\nOUTPUT\n"
-                      "set multiplot layout {},2 title 'Cup example: backprop vs EBNN (mean over {} repeats; "
-                      "error bars: one standard deviation over repeats)'\n"
+                      "set multiplot layout {},2 title 'Cup example: backprop vs EBNN (mean over {}; "
+                      "error bars: 95% bootstrap interval of the mean)'\n"
                       "set grid\nset logscale x 2\nset xlabel 'training examples n'\nset bars small\n",
-                      450 * groups.size(), groups.size(), config.repeats);
+                      450 * groups.size(), groups.size(), repeat_range(config));
     auto plot = [&](const std::vector<std::string>& group, const char* ylabel, int column, const char* key) {
         std::string s = fmt::format("set ylabel '{}'\nset key {}\nplot ", ylabel, key);
         for (std::size_t k = 0; k < group.size(); ++k) {
             const double shift = std::exp2(0.04 * (static_cast<double>(k) - 0.5 * static_cast<double>(group.size() - 1)));
-            s += fmt::format("{}{} using ($1*{:.4f}):{}:{} with yerrorlines lw 2 title '{}'", k ? ", " : "",
-                             block(group[k]), shift, column, column + 1, group[k]);
+            s += fmt::format("{}{} using ($1*{:.4f}):{}:{}:{} with yerrorlines lw 2 title '{}'", k ? ", " : "",
+                             block(group[k]), shift, column, column + 1, column + 2, group[k]);
         }
         return s + "\n";
     };
     for (const auto& group : groups) {
         gp += plot(group, "test accuracy", 2, "bottom right");
-        gp += plot(group, "test RMS error", 4, "top right");
+        gp += plot(group, "test RMS error", 5, "top right");
     }
     gp += "unset multiplot\n";
     const std::string marker = "OUTPUT";

@@ -14,8 +14,9 @@ std::string run_ebl_command(const CupConfig& config, const std::optional<std::fi
                             std::ostream& out);
 
 /// The chain's explanation of one example and the backprop-vs-EBNN
-/// experiment; writes config.json, chain.txt, results.{txt,csv,gp,png} into
-/// config.output_dir. Returns the text it printed.
+/// experiment; writes config.json, chain.txt, results.{txt,csv,gp,png},
+/// paired.csv, repeats.csv and claims.csv into config.output_dir. Returns the
+/// text it printed.
 std::string run_ebnn_command(const CupConfig& config, std::ostream& out);
 
 }  // namespace ebnn::cup

@@ -7,6 +7,7 @@
 
 #include "cup/domain_theory.hpp"
 #include "cup/experiment.hpp"
+#include "cup/paired.hpp"
 
 namespace ebnn::cup {
 
@@ -16,11 +17,23 @@ namespace ebnn::cup {
 void print_chain_explanation(std::ostream& out, const NeuralDomainTheory& theory, const LabelledObject& example,
                              int index);
 
-/// n vs accuracy / RMS (mean over repeats) for backprop and every scenario.
+/// n vs accuracy / RMS (mean over repeats) for backprop and every scenario,
+/// then per method the 95 % intervals and, per scenario, the paired
+/// difference from backprop with its interval, Wilcoxon p and verdict.
 std::string results_table(const ExperimentResults& results, const CupConfig& config);
 
-/// One line per (method, n): means and standard deviations.
+/// One line per (method, n): means, standard deviations, 95 % intervals.
 std::string results_csv(const ExperimentResults& results);
+
+/// One line per (scenario, n): the paired difference from backprop of
+/// accuracy and RMS (paired_vs_backprop) and the verdict on "more accurate".
+std::string paired_csv(const std::vector<PairedRow>& paired);
+
+/// One line per (method, n, repeat): what the pairs are made of.
+std::string repeats_csv(const ExperimentResults& results);
+
+/// "repeat 1" or "repeats 31-60": the repeat numbers a config runs.
+std::string repeat_range(const CupConfig& config);
 
 /// Writes results.gp and, when gnuplot is on the PATH, results.png into
 /// `dir` (atomically). Without gnuplot, warns on `log` and returns false.
