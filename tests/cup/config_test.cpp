@@ -31,6 +31,16 @@ TEST_CASE("defaults come from the schema") {
     REQUIRE(c.scenarios.size() == 3);
     CHECK(c.scenarios[0].arbitration.policy == ebnn::ArbitrationSettings::Policy::lob_star);
     CHECK(c.resolved.at("experiment").at("repeats") == c.repeats);
+    CHECK(c.first_repeat == 1);
+}
+
+TEST_CASE("the shipped experiment reports 30 repeats never used for a choice (the protocol's 31-60)") {
+    const auto c = load_config(EBNN_CUP_SOURCE_DIR "/cup.json");
+    CHECK(c.repeats >= 30);
+    CHECK(c.first_repeat == 31);
+    auto j = test::small_config();
+    j["experiment"]["first_repeat"] = 0;
+    CHECK_THROWS_WITH(test::parse(j), Contains("/experiment/first_repeat"));
 }
 
 TEST_CASE("unknown keys and bad values are refused with their JSON path") {
