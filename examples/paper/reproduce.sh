@@ -17,16 +17,19 @@
 #   --seeds     comma list of run seeds replacing every config's (e.g. 1,2,...,10
 #               for tighter averages than the paper's 3 runs)
 #   --only      comma list of steps: fig13,fig15,fig17,fig15-delta-max,xavier,
-#               worlds,ablations,tables (default: all). xavier includes the
+#               worlds,ablations,cup,tables (default: all). xavier includes the
 #               generalization tests (evaluation.conditions of
 #               xavier-static.json); worlds runs configs/worlds/*.json (Figs. 13
-#               and 15 in other worlds), ablations configs/ablations/*.json
+#               and 15 in other worlds), ablations configs/ablations/*.json,
+#               cup the cup tutorial (examples/cup/cup.json; quick: cup-quick.json).
+#               In full mode, tables also evaluates every claim of claims.json
+#               (ebnn claims: claims.csv, claims.md)
 #   --no-plots  tables only (tests/paper compares them with the committed ones)
 set -euo pipefail
 invocation="examples/paper/reproduce.sh $*"
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/../.." && pwd)
-mode=full build=${EBNN_BUILD:-$repo/build} runs="" results="" threads=2 seeds="" plots=1 only="fig13,fig15,fig17,fig15-delta-max,xavier,worlds,ablations,tables"
+mode=full build=${EBNN_BUILD:-$repo/build} runs="" results="" threads=2 seeds="" plots=1 only="fig13,fig15,fig17,fig15-delta-max,xavier,worlds,ablations,cup,tables"
 while [[ $# -gt 0 ]]; do
     case $1 in
         --quick) mode=quick ;;
@@ -94,8 +97,16 @@ for step in worlds ablations; do  # one run folder <step>-<config> per config of
         done
     fi
 done
+if want cup; then
+    cup_config=examples/cup/cup.json; [[ $mode == quick ]] && cup_config=examples/cup/cup-quick.json
+    echo "== $(date -u +%H:%M:%S) ebnn-cup all --config $cup_config --output $runs/cup" | tee -a "$log"
+    "$build/bin/ebnn-cup" all --config "$cup_config" --output "$runs/cup" > "$runs/cup.log"
+fi
 if want tables; then
     examples/paper/summarize.sh "$runs" "$results"
+    if [[ $mode == full ]]; then  # the quick configs lack the tuned induction the claims compare with
+        "$ebnn" claims examples/paper/claims.json --runs "$runs" --out "$results/claims.csv" --markdown "$results/claims.md"
+    fi
     (( plots )) && { examples/paper/plot.sh "$results" "[$mode]" --runs "$runs" --ebnn "$ebnn" || true; }
     (( plots )) && paper_pictures
     {

@@ -1,6 +1,7 @@
-// The shipped best-tuned induction baseline (examples/paper/configs/
-// fig13-tuned-baseline.json: the paper's induction with the nearest plugin's
-// optimistic prior) keeps what it was tuned for. Both induction variants of
+// The shipped best-tuned induction baseline (the variant "induction (tuned)"
+// of examples/paper/configs/fig13.json, fig15.json and fig17.json: the
+// paper's induction with the nearest plugin's optimistic prior) keeps what it
+// was tuned for. Both induction variants of
 // the shipped config, 30 episodes, 30 seeds used neither for tuning (1-30)
 // nor for the report (31-60), paired. Measured (mean test success over the
 // 30 episodes, paper-style minus tuned [95% interval]; never take off,
@@ -23,7 +24,7 @@ using nlohmann::json;
 
 TEST_CASE("the shipped tuned induction baseline takes off where the paper-style induction does not, and learns faster") {
     json config;
-    std::ifstream(std::filesystem::path(EBNN_SOURCE_DIR) / "examples/paper/configs/fig13-tuned-baseline.json") >> config;
+    std::ifstream(std::filesystem::path(EBNN_SOURCE_DIR) / "examples/paper/configs/fig13.json") >> config;
     json inductions = json::array();
     for (const auto& v : config["variants"])
         if (v["name"] == "induction" || v["name"] == "induction (tuned)") inductions.push_back(v);
@@ -34,6 +35,7 @@ TEST_CASE("the shipped tuned induction baseline takes off where the paper-style 
     for (std::uint64_t s = 101; s <= 130; ++s) seeds.push_back(s);
     config["seeds"] = seeds;
     config["threads"] = 2;
+    config["summary"]["baseline"] = "induction (tuned)";
     test::TempDir dir;
     PluginRegistry registry;
     const auto plan = experiment::load_experiment(test::write_json(dir / "baseline.json", config), registry);
@@ -44,7 +46,7 @@ TEST_CASE("the shipped tuned induction baseline takes off where the paper-style 
     WARN("never take off in 30 episodes, of 30 runs: paper-style " << paper_grounded << ", tuned " << tuned_grounded);
     CHECK(tuned_grounded <= 1);
     CHECK(paper_grounded >= tuned_grounded + 3);
-    // The baseline of the shipped config is the tuned induction: paper-style minus tuned.
+    // Paper-style minus tuned.
     const json& diff = test::summary_entry(result.summary, "induction")["paired_vs_baseline"]["mean_test_success"];
     WARN("mean test success, paper-style - tuned: " << diff["difference"] << " " << diff["ci95"]);
     CHECK(diff["difference"].get<double>() < -0.08);
