@@ -1,7 +1,8 @@
 // The simworld worlds beyond the paper's (environments/simworld/worlds/):
 // each is solvable (the hand-written heading policy reaches the goal from
 // most starts) and not trivial (a random policy almost never does), and the
-// transfer configs (examples/transfer/) use them as they are written there.
+// configs that name them (examples/transfer/, examples/paper/configs/worlds/)
+// use them as they are written there.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -21,7 +22,11 @@ namespace fs = std::filesystem;
 namespace {
 
 const fs::path kWorlds = fs::path(EBNN_SOURCE_DIR) / "environments" / "simworld" / "worlds";
-const std::vector<std::string> kWorldNames = {"moved-goal", "new-obstacle", "moved-goal-new-obstacle"};
+const std::vector<std::string> kWorldNames = {"moved-goal", "new-obstacle", "moved-goal-new-obstacle",
+                                              "top-goal-side-obstacle"};
+const std::vector<std::string> kTransferWorlds = {"moved-goal", "new-obstacle", "moved-goal-new-obstacle"};
+// The worlds Figs. 13 and 15 are repeated in (examples/paper/worlds.md).
+const std::vector<std::string> kFig15Worlds = {"moved-goal-new-obstacle", "top-goal-side-obstacle"};
 
 ebnn::PluginRegistry& registry() {
     static ebnn::PluginRegistry r;
@@ -81,7 +86,7 @@ TEST_CASE("simworld worlds: the heading policy solves each, a random policy does
 TEST_CASE("simworld worlds: the transfer configs run in the worlds as written") {
     const fs::path configs = fs::path(EBNN_SOURCE_DIR) / "examples" / "transfer" / "configs";
     int checked = 0;
-    for (const auto& name : kWorldNames) {
+    for (const auto& name : kTransferWorlds) {
         const fs::path config = configs / (name + ".json");
         if (!fs::exists(config)) continue;
         INFO("config " << config.string());
@@ -89,5 +94,50 @@ TEST_CASE("simworld worlds: the transfer configs run in the worlds as written") 
         CHECK(c["environment"]["params"] == ebnn::load_json_file(kWorlds / (name + ".json")));
         ++checked;
     }
-    CHECK(checked == static_cast<int>(kWorldNames.size()));
+    CHECK(checked == static_cast<int>(kTransferWorlds.size()));
+}
+
+TEST_CASE("simworld worlds: the Fig. 15 world configs are fig15.json in the world, with the tuned baseline as shipped") {
+    const fs::path paper = fs::path(EBNN_SOURCE_DIR) / "examples" / "paper" / "configs";
+    const json fig15 = ebnn::load_json_file(paper / "fig15.json");
+    const json tuned_config = ebnn::load_json_file(paper / "fig13-tuned-baseline.json");
+    json tuned;
+    for (const auto& v : tuned_config["variants"])
+        if (v["name"] == "induction (tuned)") tuned = v;
+    REQUIRE(tuned.is_object());
+    for (const auto& name : kFig15Worlds) {
+        const fs::path path = paper / "worlds" / ("fig15-" + name + ".json");
+        INFO("config " << path.string());
+        const json c = ebnn::load_json_file(path);
+        CHECK(c["environment"]["params"] == ebnn::load_json_file(kWorlds / (name + ".json")));
+        // Not retuned in the new world: the variant chosen in the paper's world, verbatim.
+        REQUIRE(c["variants"].size() == fig15["variants"].size() + 1);
+        CHECK(c["variants"][0] == fig15["variants"][0]);
+        CHECK(c["variants"][1] == tuned);
+        for (std::size_t i = 1; i < fig15["variants"].size(); ++i) CHECK(c["variants"][i + 1] == fig15["variants"][i]);
+        for (const char* key : {"domain_theory", "q_function", "arbitration", "learner", "evaluation"})
+            CHECK(c[key] == fig15[key]);
+        CHECK(c["summary"]["baseline"] == "induction");
+        REQUIRE(c["seeds"].size() == 30);
+        for (int i = 0; i < 30; ++i) CHECK(c["seeds"][static_cast<std::size_t>(i)] == 31 + i);
+    }
+}
+
+TEST_CASE("simworld worlds: the designed world differs from the paper's and from moved-goal-new-obstacle everywhere") {
+    const json defaults = registry().resolve_params("simworld", json::object(), "paper");
+    const json other = registry().resolve_params("simworld", ebnn::load_json_file(kWorlds / "moved-goal-new-obstacle.json"), "b");
+    const json own = registry().resolve_params("simworld", ebnn::load_json_file(kWorlds / "top-goal-side-obstacle.json"), "c");
+    for (const char* key : {"goal", "obstacle", "start_region"}) {
+        INFO(key);
+        CHECK(own[key] != defaults[key]);
+        CHECK(own[key] != other[key]);
+    }
+    CHECK(own["goal"]["center"] != defaults["goal"]["center"]);
+    CHECK(own["obstacle"]["center"] != defaults["obstacle"]["center"]);
+    CHECK(own["obstacle"]["radius"] != defaults["obstacle"]["radius"]);
+    CHECK(own["obstacle"]["center"] != other["obstacle"]["center"]);
+    CHECK(own["obstacle"]["radius"] != other["obstacle"]["radius"]);
+    CHECK(own["goal"]["center"] != other["goal"]["center"]);
+    CHECK(own["start_region"]["x"] != other["start_region"]["x"]);
+    CHECK(own["start_region"]["y"] != other["start_region"]["y"]);
 }
