@@ -19,8 +19,8 @@
 #   --only      comma list of steps: fig13,fig15,fig17,fig15-delta-max,xavier,
 #               worlds,ablations,cup,tables (default: all). xavier includes the
 #               generalization tests (evaluation.conditions of
-#               xavier-static.json); worlds runs configs/worlds/*.json (Figs. 13
-#               and 15 in other worlds), ablations configs/ablations/*.json,
+#               xavier-static.json); worlds runs worlds.sh (Figs. 13 and 15 in
+#               two more worlds: configs/worlds/), ablations configs/ablations/*.json,
 #               cup the cup tutorial (examples/cup/cup.json; quick: cup-quick.json).
 #               In full mode, tables also evaluates every claim of claims.json
 #               (ebnn claims: claims.csv, claims.md)
@@ -90,13 +90,15 @@ if want xavier; then
     run xavier-static "$configs/xavier-static.json" --save-q  # saved Qs: the Fig. 10 paths
     run xavier-random "$configs/xavier-random.json"
 fi
-for step in worlds ablations; do  # one run folder <step>-<config> per config of the step (none in quick mode)
-    if want $step; then
-        for config in "$configs/$step"/*.json; do
-            [[ -f $config ]] && run "$step-$(basename "$config" .json)" "$config"
-        done
-    fi
-done
+if want worlds && [[ $mode == full ]]; then  # Figs. 13 and 15 in two more worlds (worlds.md)
+    echo "== $(date -u +%H:%M:%S) examples/paper/worlds.sh --runs $runs --results $results/worlds" | tee -a "$log"
+    examples/paper/worlds.sh --build "$build" --runs "$runs" --results "$results/worlds" --threads "$threads" | tee -a "$log"
+fi
+if want ablations; then  # one run folder ablations-<config> per config (none in quick mode)
+    for config in "$configs/ablations"/*.json; do
+        [[ -f $config ]] && run "ablations-$(basename "$config" .json)" "$config"
+    done
+fi
 if want cup; then
     cup_config=examples/cup/cup.json; [[ $mode == quick ]] && cup_config=examples/cup/cup-quick.json
     echo "== $(date -u +%H:%M:%S) ebnn-cup all --config $cup_config --output $runs/cup" | tee -a "$log"

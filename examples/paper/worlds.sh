@@ -38,6 +38,11 @@ while [[ $# -gt 0 ]]; do
 done
 runs=${runs:-$repo/runs/worlds}
 results=${results:-$here/results/worlds}
+# Paths relative to the repository in what is printed and kept (as reproduce.sh).
+rel() { local p; p=$(realpath -m "$1"); [[ $p == "$repo"/* ]] && echo "${p#"$repo"/}" || echo "$p"; }
+runs=$(rel "$runs") results=$(rel "$results") build=$(rel "$build")
+cd "$repo"
+here=examples/paper
 ebnn=$build/bin/ebnn
 [[ -x $ebnn ]] || { echo "worlds.sh: $ebnn not found; build first (cmake --build $build --target ebnn ebnn-mlp ebnn-nearest ebnn-simworld) or pass --build" >&2; exit 1; }
 mkdir -p "$runs" "$results"
