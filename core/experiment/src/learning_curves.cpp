@@ -4,9 +4,9 @@
 #include <charconv>
 #include <iterator>
 #include <map>
-#include <sstream>
 
 #include "ebnn/error.hpp"
+#include "ebnn/experiment/csv.hpp"
 #include "ebnn/files.hpp"
 #include "ebnn/json_schema.hpp"
 
@@ -16,27 +16,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-// The fields of one CSV line; "..." quotes a field ("" inside is one quote).
-std::vector<std::string> csv_fields(const std::string& line) {
-    std::vector<std::string> out(1);
-    bool quoted = false;
-    for (std::size_t i = 0; i < line.size(); ++i) {
-        const char c = line[i];
-        if (quoted) {
-            if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
-            else if (c == '"') quoted = false;
-            else out.back() += c;
-        } else if (c == '"') {
-            quoted = true;
-        } else if (c == ',') {
-            out.emplace_back();
-        } else if (c != '\r') {
-            out.back() += c;
-        }
-    }
-    return out;
-}
 
 std::size_t column(const std::vector<std::string>& header, const std::string& name, const fs::path& file) {
     const auto it = std::find(header.begin(), header.end(), name);
@@ -95,17 +74,15 @@ RunFolderCurves read_learning_curves(const fs::path& folder, CurveMetric metric)
     std::vector<std::string> order;
     read_names(folder, out, order);
 
-    std::istringstream in(read_file(file));
-    std::string line;
-    if (!std::getline(in, line)) throw Error(file.string() + ": empty");
-    const auto header = csv_fields(line);
+    const auto records = read_csv_records(read_file(file), file.string());
+    if (records.empty()) throw Error(file.string() + ": empty");
+    const auto& header = records.front().fields;
     const std::size_t c_variant = column(header, "variant", file), c_episode = column(header, "episode", file),
                       c_value = column(header, info(metric).column, file);
     // variant -> episode -> values over runs
     std::map<std::string, std::map<int, std::vector<double>>> values;
-    for (int n = 2; std::getline(in, line); ++n) {
-        if (line.empty() || line == "\r") continue;
-        const auto f = csv_fields(line);
+    for (std::size_t k = 1; k < records.size(); ++k) {
+        const auto& [n, f] = records[k];
         if (f.size() != header.size())
             throw Error(file.string() + ": line " + std::to_string(n) + ": " + std::to_string(f.size()) +
                         " fields, the header has " + std::to_string(header.size()));
