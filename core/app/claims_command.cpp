@@ -1,8 +1,9 @@
-// `ebnn claims CLAIMS.json --runs RUNS_DIR --out claims.csv [--markdown claims.md]`:
+// `ebnn claims CLAIMS.json --runs RUNS_DIR --out claims.csv [--markdown claims.md] [--rows FILE.csv]...`:
 // every claim of CLAIMS.json (schemas/claims.schema.json) measured on the
 // finished run folders under RUNS_DIR, each variant against each baseline
 // paired by seed, with intervals, a Wilcoxon test and the protocol's
-// verdict (docs/statistics.md, "Claims").
+// verdict (docs/statistics.md, "Claims"); then the rows of other programs'
+// claims.csv files (the cup example's), in the same table.
 #include <iostream>
 #include <map>
 #include <memory>
@@ -28,30 +29,47 @@ struct ClaimsArgs {
     std::string runs;
     std::string out;
     std::string markdown;
+    std::vector<std::string> rows;  ///< claims.csv files whose rows follow
 };
+
+// The run folder `name` under RUNS_DIR, read once however many claims use it.
+const std::vector<experiment::RunResult>& run_folder(std::map<std::string, std::vector<experiment::RunResult>>& runs,
+                                                     const fs::path& runs_dir, const std::string& name,
+                                                     PluginRegistry& registry, const std::string& at) {
+    auto it = runs.find(name);
+    if (it != runs.end()) return it->second;
+    try {
+        return runs[name] = experiment::read_complete_run(runs_dir / name, registry);
+    } catch (const Error& e) {
+        rethrow_with_prefix(e, at);
+    }
+}
 
 int claims(const ClaimsArgs& args, const GlobalOptions& global) {
     const auto claims = experiment::read_claims(args.claims);
+    // Read before any measuring: a bad file fails at once.
+    std::vector<experiment::ClaimRow> extra;
+    for (const auto& file : args.rows) {
+        auto file_rows = experiment::read_claims_csv(file);
+        extra.insert(extra.end(), file_rows.begin(), file_rows.end());
+    }
     PluginRegistry registry(global.plugin_path);
-    // Each run folder is read once, however many claims measure it.
     std::map<std::string, std::vector<experiment::RunResult>> runs;
     std::vector<experiment::ClaimRow> rows;
     for (const auto& claim : claims) {
-        const fs::path folder = fs::path(args.runs) / claim.run;
-        if (!runs.contains(claim.run)) {
-            try {
-                runs[claim.run] = experiment::read_complete_run(folder, registry);
-            } catch (const Error& e) {
-                rethrow_with_prefix(e, claim.at + "/run: ");
-            }
-        }
-        auto claim_rows = experiment::evaluate_claim(claim, runs[claim.run], folder.string());
+        const auto& claim_runs = run_folder(runs, args.runs, claim.run, registry, claim.at + "/run: ");
+        auto claim_rows = experiment::evaluate_claim(claim, claim_runs, (fs::path(args.runs) / claim.run).string());
         rows.insert(rows.end(), claim_rows.begin(), claim_rows.end());
     }
+    const std::size_t measured = rows.size();
+    rows.insert(rows.end(), extra.begin(), extra.end());
     write_file_atomically(args.out, experiment::claims_csv(rows));
     if (!args.markdown.empty()) write_file_atomically(args.markdown, experiment::claims_markdown(rows));
-    std::cout << fmt::format("{}: {} claim(s), {} comparison(s) on the runs under {}\n", args.claims, claims.size(),
-                             rows.size(), args.runs)
+    std::cout << fmt::format("{}: {} claim(s), {} comparison(s) on the runs under {}{}\n", args.claims, claims.size(),
+                             measured, args.runs,
+                             args.rows.empty() ? std::string()
+                                               : fmt::format("; {} row(s) from {}", extra.size(),
+                                                             fmt::join(args.rows, ", ")))
               << experiment::claims_text(rows) << args.out << "\n";
     if (!args.markdown.empty()) std::cout << args.markdown << "\n";
     return kExitSuccess;
@@ -70,6 +88,9 @@ const CommandRegistration registration{"claims", [](CLI::App& app, const GlobalO
         ->type_name("RUNS_DIR");
     cmd->add_option("--out", args->out, "CSV to write: one row per variant x baseline")->required()->type_name("FILE");
     cmd->add_option("--markdown", args->markdown, "Also write the rows as one Markdown table")->type_name("FILE");
+    cmd->add_option("--rows", args->rows,
+                    "A claims.csv of rows measured elsewhere (e.g. ebnn-cup's) to append to both outputs; repeatable")
+        ->type_name("FILE.csv");
     return std::function<int()>([args, &global] { return claims(*args, global); });
 }};
 

@@ -68,7 +68,7 @@ TEST_CASE("ebnn writes the resolved config, the chain, the table and the CSV") {
     const std::string paired = ebnn::read_file(dir / "paired.csv");
     CHECK(paired.find("method,baseline,n,pairs,accuracy_difference,") == 0);
     CHECK(paired.find("\nweak-lob,backprop,2,1,") != std::string::npos);
-    CHECK(ebnn::read_file(dir / "claims.csv").find("\ncup-strong-lob-n2,") != std::string::npos);
+    CHECK(ebnn::read_file(dir / "claims.csv").find("\ncup-small-n,") != std::string::npos);
     CHECK(ebnn::read_file(dir / "results.txt").find("strong-lob - backprop (1 pairs)") != std::string::npos);
     CHECK(ebnn::read_file(dir / "chain.txt").find("largest |slope - central finite difference") != std::string::npos);
     fs::remove_all(dir);

@@ -12,6 +12,7 @@
 #include "cup/paired.hpp"
 #include "cup_test_support.hpp"
 #include "ebnn/error.hpp"
+#include "ebnn/experiment/claims_table.hpp"
 
 using namespace ebnn;
 using namespace ebnn::cup;
@@ -140,19 +141,31 @@ TEST_CASE("the claims rows cover the strong-theory LOB* scenario at every n, wit
             r.accuracy.ci95 = {acc, acc + 0.02};
             results.rows.push_back(r);
         }
-    const std::string csv = claims_csv(results, paired_vs_backprop(results), config);
-    std::istringstream lines(csv);
-    std::vector<std::string> rows;
-    for (std::string line; std::getline(lines, line);) rows.push_back(line);
-    REQUIRE(rows.size() == 3);  // header, strong-lob at n = 4 and 8; weak-lob is not the claim
-    CHECK(rows[0] ==
-          "id,figure,source,claim,variant,measure,baseline,value,value_lo,value_hi,baseline_value,difference,diff_lo,"
-          "diff_hi,wilcoxon_p,pairs,verdict");
-    CHECK(rows[1].rfind("cup-strong-lob-n4,cup (Mitchell & Thrun 1993),"
-                        "\"Mitchell & Thrun 1993; Mitchell, Machine Learning, ch. 12\","
-                        "EBNN is more accurate than induction at small n,EBNN (LOB*),accuracy n=4,induction,"
-                        "0.810000,0.800000,0.820000,0.610000,0.200000,0.200000,0.200000,",
-                        0) == 0);
-    CHECK_THAT(rows[1], Catch::Matchers::EndsWith(",10,holds"));
-    CHECK_THAT(rows[2], Catch::Matchers::StartsWith("cup-strong-lob-n8,"));
+    const auto rows = claim_rows(results, paired_vs_backprop(results), config);
+    REQUIRE(rows.size() == 2);  // strong-lob at n = 4 and 8; weak-lob is not the claim
+    const auto& r = rows[0];
+    CHECK(r.claim.id == "cup-small-n");
+    CHECK(r.claim.run == config.output_dir.filename().string());
+    CHECK(r.claim.measure == "accuracy(n=4)");
+    CHECK(r.claim.expect == experiment::ClaimExpectation::greater);
+    CHECK(r.claim.margin == 0.05);
+    CHECK(r.variant == "strong-lob");
+    CHECK(r.baseline == "backprop");
+    CHECK(r.variant_runs == 10);
+    CHECK(r.baseline_runs == 10);
+    CHECK(r.variant_value.value == Approx(0.81));
+    CHECK(r.baseline_value.ci.hi == Approx(0.62));
+    CHECK(r.pairs == 10);
+    CHECK(r.comparison.value == Approx(0.2));
+    CHECK(r.verdict == experiment::ClaimVerdict::holds);
+    CHECK(rows[1].claim.measure == "accuracy(n=8)");
+
+    // Written in the claims table's columns and read back by `ebnn claims --rows` unchanged.
+    const std::string csv = experiment::claims_csv(rows);
+    CHECK(csv.rfind("claim_id,figure,source,claim,run,measure,expect,margin,variant,baseline,", 0) == 0);
+    CHECK(csv.find("\ncup-small-n,cup (Mitchell & Thrun 1993),\"Mitchell & Thrun 1993; Mitchell, Machine Learning, "
+                   "ch. 12\",") != std::string::npos);
+    const auto back = experiment::parse_claims_csv(csv, "claims.csv");
+    REQUIRE(back.size() == 2);
+    CHECK(experiment::claims_csv(back) == csv);
 }

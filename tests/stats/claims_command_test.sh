@@ -4,8 +4,9 @@
 # the claims command on it: the CSV (its header, one row per variant x
 # baseline and per reference, ratios without p), the Markdown table, and
 # exit code 2 with the file and JSON path for a bad claims file, a missing
-# variant, an incomplete run folder and a missing run folder. The speed-up
-# and the examples to a level agree with examples/paper/summarize.sh's.
+# variant, an incomplete run folder and a missing run folder. The cup
+# example's claims.csv rows appended by --rows, and refused rows files. The speed-up and the examples
+# to a level agree with examples/paper/summarize.sh's.
 #   claims_command_test.sh EBNN
 set -euo pipefail
 ebnn=${1:?usage: claims_command_test.sh EBNN}
@@ -76,6 +77,28 @@ sed -i 's/"state": "complete"/"state": "running"/' "$work/runs/half/status.json"
 sed 's/"run": "quick"/"run": "half"/' "$work/claims.json" > "$work/half.json"
 refused "half: the run is not complete (status.json says 'running'" "$work/half.json" --runs "$work/runs" --out "$work/x.csv"
 [[ ! -e $work/x.csv ]] || fail "a refused claims file wrote its CSV"
+
+# The cup example's rows (examples/cup/cup-claims.csv, its claims.csv)
+# follow the claims file's, unchanged, in the CSV and the Markdown table.
+cup="$src/examples/cup/cup-claims.csv"
+"$ebnn" claims "$work/claims.json" --runs "$work/runs" --out "$work/rows.csv" --markdown "$work/rows.md" \
+    --rows "$cup" > "$work/out.txt" || fail "ebnn claims --rows: $(cat "$work/out.txt")"
+cup_rows=$(( $(wc -l < "$cup") - 1 ))
+(( cup_rows > 0 )) || fail "no rows in $cup"
+(( $(wc -l < "$work/rows.csv") == 7 + cup_rows )) || fail "rows with --rows: $(cat "$work/rows.csv")"
+[[ $(head -7 "$work/rows.csv") == "$(cat "$work/claims.csv")" ]] || fail "the claims file's rows changed"
+[[ $(tail -n "$cup_rows" "$work/rows.csv") == "$(tail -n +2 "$cup")" ]] || fail "cup rows changed: $(cat "$work/rows.csv")"
+(( $(grep -c '^| cup (Mitchell & Thrun 1993) |' "$work/rows.md") == cup_rows )) || fail "Markdown: $(cat "$work/rows.md")"
+grep -qF "$cup_rows row(s) from $cup" "$work/out.txt" || fail "printed: $(cat "$work/out.txt")"
+grep -q '^  cup-small-n ' "$work/out.txt" || fail "printed table: $(cat "$work/out.txt")"
+# A rows file that is not claims.csv: exit 2, the file and the line, no output.
+printf 'id,figure,source,claim,variant,measure,baseline,value\n' > "$work/old.csv"
+refused "old.csv: line 1: not the claims.csv header" "$work/claims.json" --runs "$work/runs" --out "$work/x.csv" \
+    --rows "$work/old.csv"
+sed '3s/,holds$/,maybe/' "$cup" > "$work/bad-verdict.csv"
+refused "bad-verdict.csv: line 3: column 'verdict': 'maybe' is not a verdict" "$work/claims.json" --runs "$work/runs" \
+    --out "$work/x.csv" --rows "$cup" --rows "$work/bad-verdict.csv"
+[[ ! -e $work/x.csv ]] || fail "a refused rows file wrote its CSV"
 
 # The same numbers as summarize.sh (fig16.csv, fig15-reach.csv) on a run
 # named like the paper's, where the two variants learn differently.

@@ -115,7 +115,7 @@ std::optional<int> reached_of(const Claim& c, const Side& s) {
 
 ClaimRow row_base(const Claim& c, const std::string& variant, const Side& v, const BootstrapSettings& settings) {
     ClaimRow row;
-    row.claim = &c;
+    row.claim = heading_of(c);
     row.variant = variant;
     row.variant_runs = static_cast<int>(v.runs.size());
     row.variant_value = estimate_of(v.values, settings);
@@ -298,6 +298,10 @@ double speedup(const std::vector<const RunResult*>& variant, const std::vector<c
     std::vector<std::size_t> all(variant.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
     return speedup_of(examples_table(variant, measure), examples_table(baseline, measure), all);
+}
+
+ClaimHeading heading_of(const Claim& c) {
+    return {c.id, c.figure, c.source, c.claim, c.run, describe(c.measure), c.expect, c.margin};
 }
 
 std::vector<ClaimRow> evaluate_claim(const Claim& c, const std::vector<RunResult>& runs, const std::string& folder,

@@ -5,16 +5,11 @@
 
 #include <fmt/format.h>
 
+#include "ebnn/experiment/csv.hpp"
+
 namespace ebnn::experiment {
 
 namespace {
-
-std::string csv_text(const std::string& text) {
-    if (text.find_first_of(",\"\n") == std::string::npos) return text;
-    std::string out = "\"";
-    for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return out + "\"";
-}
 
 std::string number(double x) { return fmt::format("{}", x); }
 
@@ -69,12 +64,12 @@ const std::vector<std::string>& claims_csv_columns() {
 std::string claims_csv(const std::vector<ClaimRow>& rows) {
     std::string out = fmt::format("{}\n", fmt::join(claims_csv_columns(), ","));
     for (const auto& r : rows) {
-        const Claim& c = *r.claim;
+        const ClaimHeading& c = r.claim;
         const auto opt = [](const std::optional<int>& n) { return n ? std::to_string(*n) : std::string(); };
         std::vector<std::string> cells{
-            csv_text(c.id), csv_text(c.figure), csv_text(c.source), csv_text(c.claim), csv_text(c.run),
-            csv_text(describe(c.measure)), to_string(c.expect), number(c.margin), csv_text(r.variant),
-            csv_text(r.baseline), std::to_string(r.variant_runs), number(r.variant_value.value),
+            csv_field(c.id), csv_field(c.figure), csv_field(c.source), csv_field(c.claim), csv_field(c.run),
+            csv_field(c.measure), to_string(c.expect), number(c.margin), csv_field(r.variant),
+            csv_field(r.baseline), std::to_string(r.variant_runs), number(r.variant_value.value),
             number(r.variant_value.ci.lo), number(r.variant_value.ci.hi), opt(r.variant_reached),
             r.against_reference ? std::string() : std::to_string(r.baseline_runs), number(r.baseline_value.value),
             number(r.baseline_value.ci.lo), number(r.baseline_value.ci.hi), opt(r.baseline_reached),
@@ -91,8 +86,8 @@ std::string claims_markdown(const std::vector<ClaimRow>& rows) {
         "| figure | claim | variant | baseline | statistic [95 % CI] | paired difference [95 % CI] | p | verdict |\n"
         "|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : rows) {
-        const Claim& c = *r.claim;
-        const std::string claim = fmt::format("{} ({}; {}, expect {}{})", c.claim, c.source, describe(c.measure),
+        const ClaimHeading& c = r.claim;
+        const std::string claim = fmt::format("{} ({}; {}, expect {}{})", c.claim, c.source, c.measure,
                                               to_string(c.expect), fmt::format(", margin {}", c.margin));
         const std::string statistic =
             with_ci(r.variant_value) + reached(r.variant_reached, r.variant_runs) + " vs " +
@@ -109,14 +104,14 @@ std::string claims_markdown(const std::vector<ClaimRow>& rows) {
 std::string claims_text(const std::vector<ClaimRow>& rows) {
     std::size_t id_w = 8, v_w = 7, b_w = 8;
     for (const auto& r : rows) {
-        id_w = std::max(id_w, r.claim->id.size());
+        id_w = std::max(id_w, r.claim.id.size());
         v_w = std::max(v_w, r.variant.size());
         b_w = std::max(b_w, r.baseline.size());
     }
     std::string out = fmt::format("  {:<{}} {:<{}} {:<{}} {:>5} {:>34} {:>8}  {}\n", "claim", id_w, "variant", v_w,
                                   "baseline", b_w, "pairs", "difference (ratio) [95% interval]", "p", "verdict");
     for (const auto& r : rows)
-        out += fmt::format("  {:<{}} {:<{}} {:<{}} {:>5} {:>34} {:>8}  {}\n", r.claim->id, id_w, r.variant, v_w,
+        out += fmt::format("  {:<{}} {:<{}} {:<{}} {:>5} {:>34} {:>8}  {}\n", r.claim.id, id_w, r.variant, v_w,
                            r.baseline, b_w, r.pairs, comparison_text(r), p_text(r), to_string(r.verdict));
     return out;
 }

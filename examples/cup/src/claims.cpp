@@ -9,35 +9,46 @@ bool is_claim_scenario(const Scenario& scenario) {
 }
 
 namespace {
-// RFC 4180: a field with a comma, a quote or a line break is quoted, quotes doubled.
-std::string field(const std::string& text) {
-    if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-    std::string quoted = "\"";
-    for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return quoted + "\"";
-}
+experiment::Estimate estimate_of(const Summary& s) { return {s.mean, s.ci95}; }
 }  // namespace
 
-std::string claims_csv(const ExperimentResults& results, const std::vector<PairedRow>& paired,
-                       const CupConfig& config) {
-    std::string csv = std::string(kClaimsHeader) + "\n";
+std::vector<experiment::ClaimRow> claim_rows(const ExperimentResults& results, const std::vector<PairedRow>& paired,
+                                             const CupConfig& config) {
+    // The results folder's name, as `ebnn claims` names a run folder ("out/" too).
+    auto dir = config.output_dir;
+    if (dir.filename().empty()) dir = dir.parent_path();
+    const std::string folder = dir.filename().string();
+    std::vector<experiment::ClaimRow> rows;
     for (const auto& s : config.scenarios) {
         if (!is_claim_scenario(s)) continue;
         for (const auto& p : paired) {
             if (p.method != s.name) continue;
-            const auto& v = results.at(p.method, p.n).accuracy;
-            const auto& b = results.at("backprop", p.n).accuracy;
-            const auto& d = p.accuracy;
-            csv += fmt::format("{},{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6g},{},{}\n",
-                               field(fmt::format("cup-{}-n{}", p.method, p.n)), field("cup (Mitchell & Thrun 1993)"),
-                               field("Mitchell & Thrun 1993; Mitchell, Machine Learning, ch. 12"),
-                               field("EBNN is more accurate than induction at small n"), field("EBNN (LOB*)"),
-                               field(fmt::format("accuracy n={}", p.n)), field("induction"), v.mean, v.ci95.lo,
-                               v.ci95.hi, b.mean, d.mean, d.ci95.lo, d.ci95.hi, d.wilcoxon.p_value, d.pairs,
-                               to_string(p.more_accurate));
+            const auto& v = results.at(p.method, p.n);
+            const auto& b = results.at("backprop", p.n);
+            experiment::ClaimRow r;
+            r.claim = {"cup-small-n",
+                       "cup (Mitchell & Thrun 1993)",
+                       "Mitchell & Thrun 1993; Mitchell, Machine Learning, ch. 12",
+                       "with a well-trained domain theory EBNN (LOB*) is more accurate than induction (backprop) "
+                       "at small n",
+                       folder.empty() || folder == "." ? "cup" : folder,
+                       fmt::format("accuracy(n={})", p.n),
+                       experiment::ClaimExpectation::greater,
+                       0.05};
+            r.variant = p.method;
+            r.baseline = "backprop";
+            r.variant_runs = static_cast<int>(v.repeats.size());
+            r.variant_value = estimate_of(v.accuracy);
+            r.baseline_runs = static_cast<int>(b.repeats.size());
+            r.baseline_value = estimate_of(b.accuracy);
+            r.pairs = p.accuracy.pairs;
+            r.comparison = {p.accuracy.mean, p.accuracy.ci95};
+            r.test = p.accuracy.wilcoxon;
+            r.verdict = experiment::claim_verdict(r.claim.expect, r.comparison.ci, r.claim.margin, false, 0.0);
+            rows.push_back(std::move(r));
         }
     }
-    return csv;
+    return rows;
 }
 
 }  // namespace ebnn::cup

@@ -10,6 +10,7 @@
 #include "cup/ebl_demo.hpp"
 #include "cup/experiment.hpp"
 #include "cup/report.hpp"
+#include "ebnn/experiment/claims_table.hpp"
 #include "ebnn/files.hpp"
 #include "ebnn/random.hpp"
 
@@ -102,7 +103,7 @@ std::string run_ebnn_command(const CupConfig& config, std::ostream& out) {
     const auto paired = paired_vs_backprop(results);
     write_file_atomically(config.output_dir / "paired.csv", paired_csv(paired));
     write_file_atomically(config.output_dir / "repeats.csv", repeats_csv(results));
-    write_file_atomically(config.output_dir / "claims.csv", claims_csv(results, paired, config));
+    write_file_atomically(config.output_dir / "claims.csv", experiment::claims_csv(claim_rows(results, paired, config)));
     std::ostringstream log;
     const bool plotted = write_plot(config.output_dir, results, config, log);
     tee << log.str();

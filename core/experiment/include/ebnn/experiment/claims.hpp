@@ -101,9 +101,20 @@ struct Estimate {
     Interval ci;
 };
 
+/// What a row says of its claim: the claims.csv columns claim_id to margin.
+/// Rows of other programs (the cup example) fill it without a Claim.
+struct ClaimHeading {
+    std::string id, figure, source, claim;
+    std::string run;      ///< the variants' run folder (or what the rows were measured on)
+    std::string measure;  ///< describe(measure), or another program's name for it
+    ClaimExpectation expect = ClaimExpectation::greater;
+    double margin = 0.05;
+};
+ClaimHeading heading_of(const Claim& claim);
+
 /// One row: a variant against a baseline (or the claim's reference).
 struct ClaimRow {
-    const Claim* claim = nullptr;
+    ClaimHeading claim;
     std::string variant;
     std::string baseline;        ///< a variant name, or "= <reference>"
     bool against_reference = false;

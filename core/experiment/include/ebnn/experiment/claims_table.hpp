@@ -1,7 +1,10 @@
 #pragma once
 // The rows of `ebnn claims` as files and text: claims.csv (one row per
-// variant x baseline, columns documented in docs/statistics.md), a Markdown
-// table for a README and the table printed on stdout.
+// variant x baseline, columns documented in docs/statistics.md; the one
+// format other programs' claim rows come in too, read back by
+// parse_claims_csv), a Markdown table for a README and the table printed
+// on stdout.
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -16,6 +19,17 @@ const std::vector<std::string>& claims_csv_columns();
 /// value does not apply (no Wilcoxon test for a ratio, no reached count
 /// for a measure without levels).
 std::string claims_csv(const std::vector<ClaimRow>& rows);
+
+/// The rows of a claims.csv text (`label` names it in errors), as
+/// claims_csv wrote them: writing them again gives the same text. Strict:
+/// throws Error "<label>: line N: ..." for a header that is not
+/// claims_csv_columns(), a line with another number of fields, or a
+/// field that is not what its column holds (a number, a count, an
+/// expectation, a comparison, a Wilcoxon method, a verdict).
+std::vector<ClaimRow> parse_claims_csv(const std::string& text, const std::string& label);
+
+/// The rows of a claims.csv file, as parse_claims_csv.
+std::vector<ClaimRow> read_claims_csv(const std::filesystem::path& file);
 
 /// One Markdown table: figure, claim, variant, baseline, statistic [CI],
 /// paired difference [CI], p, verdict.
