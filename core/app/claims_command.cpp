@@ -57,8 +57,12 @@ int claims(const ClaimsArgs& args, const GlobalOptions& global) {
     std::map<std::string, std::vector<experiment::RunResult>> runs;
     std::vector<experiment::ClaimRow> rows;
     for (const auto& claim : claims) {
-        const auto& claim_runs = run_folder(runs, args.runs, claim.run, registry, claim.at + "/run: ");
-        auto claim_rows = experiment::evaluate_claim(claim, claim_runs, (fs::path(args.runs) / claim.run).string());
+        const auto& variant_runs = run_folder(runs, args.runs, claim.run, registry, claim.at + "/run: ");
+        const std::string baseline_run = claim.baseline_run.empty() ? claim.run : claim.baseline_run;
+        const auto& baseline_runs = run_folder(runs, args.runs, baseline_run, registry, claim.at + "/baseline_run: ");
+        auto claim_rows =
+            experiment::evaluate_claim(claim, variant_runs, (fs::path(args.runs) / claim.run).string(), baseline_runs,
+                                       (fs::path(args.runs) / baseline_run).string());
         rows.insert(rows.end(), claim_rows.begin(), claim_rows.end());
     }
     const std::size_t measured = rows.size();

@@ -4,8 +4,9 @@
 # the claims command on it: the CSV (its header, one row per variant x
 # baseline and per reference, ratios without p), the Markdown table, and
 # exit code 2 with the file and JSON path for a bad claims file, a missing
-# variant, an incomplete run folder and a missing run folder. The cup
-# example's claims.csv rows appended by --rows, and refused rows files. The speed-up and the examples
+# variant, an incomplete run folder and a missing run folder. Baselines from
+# another run folder (baseline_run); the cup example's claims.csv rows
+# appended by --rows, and refused rows files. The speed-up and the examples
 # to a level agree with examples/paper/summarize.sh's.
 #   claims_command_test.sh EBNN
 set -euo pipefail
@@ -99,6 +100,28 @@ sed '3s/,holds$/,maybe/' "$cup" > "$work/bad-verdict.csv"
 refused "bad-verdict.csv: line 3: column 'verdict': 'maybe' is not a verdict" "$work/claims.json" --runs "$work/runs" \
     --out "$work/x.csv" --rows "$cup" --rows "$work/bad-verdict.csv"
 [[ ! -e $work/x.csv ]] || fail "a refused rows file wrote its CSV"
+
+# Baselines from another run folder: a copy of the same runs, so the same
+# variant against itself there differs by exactly 0 on every seed.
+cp -r "$work/runs/quick" "$work/runs/copy"
+cat > "$work/cross.json" <<'JSON'
+{"claims": [
+  {"id": "cross", "figure": "Fig. 17", "source": "Thrun 1995, Fig. 17", "claim": "as well as elsewhere",
+   "run": "quick", "baseline_run": "copy", "variants": ["EBNN (LOB*)"], "baselines": ["EBNN (LOB*)"],
+   "measure": {"name": "mean_test_success"}, "expect": "equal"}
+]}
+JSON
+"$ebnn" claims "$work/cross.json" --runs "$work/runs" --out "$work/cross.csv" > "$work/out.txt" ||
+    fail "ebnn claims cross: $(cat "$work/out.txt")"
+grep -qF 'cross,Fig. 17,"Thrun 1995, Fig. 17",as well as elsewhere,quick,mean_test_success,equal,0.05,EBNN (LOB*),copy/EBNN (LOB*),3,' \
+    "$work/cross.csv" || fail "cross-folder row: $(cat "$work/cross.csv")"
+grep -q '^cross,.*,difference,3,0,0,0,0,1,none,holds$' "$work/cross.csv" || fail "cross-folder pairs: $(cat "$work/cross.csv")"
+sed 's/"baseline_run": "copy"/"baseline_run": "nowhere"/' "$work/cross.json" > "$work/nowhere.json"
+refused "nowhere.json: /claims/0/baseline_run: $work/runs/nowhere: not a run folder" "$work/nowhere.json" \
+    --runs "$work/runs" --out "$work/x.csv"
+sed 's/"baseline_run": "copy"/"baseline_run": "quick"/' "$work/cross.json" > "$work/same.json"
+refused "same.json: /claims/0/baselines/0: 'EBNN (LOB*)' is also one of the variants" "$work/same.json" \
+    --runs "$work/runs" --out "$work/x.csv"
 
 # The same numbers as summarize.sh (fig16.csv, fig15-reach.csv) on a run
 # named like the paper's, where the two variants learn differently.

@@ -139,6 +139,32 @@ TEST_CASE("claims file: what the schema cannot say") {
     CHECK(parse_claims(document(c), "claims.json").at(0).reference == 19);
 }
 
+TEST_CASE("claims file: baselines from another run folder") {
+    // Fig. 17's static alpha against Fig. 15's LOB*: the same variant name
+    // in two folders is two sets of runs, so it may be its own baseline.
+    auto c = one_claim();
+    c["run"] = "fig17";
+    c["baseline_run"] = "fig15";
+    c["variants"] = {"EBNN n=8192"};
+    c["baselines"] = {"EBNN n=8192"};
+    const Claim read = parse_claims(document(c), "claims.json").at(0);
+    CHECK(read.run == "fig17");
+    CHECK(read.baseline_run == "fig15");
+    CHECK(parse_claims(document(one_claim()), "claims.json").at(0).baseline_run.empty());
+
+    c["baseline_run"] = "fig17";  // the same folder: a variant is not its own baseline
+    CHECK_THAT(refusal(document(c)), Catch::Contains("/claims/0/baselines/0") && Catch::Contains("also one of"));
+
+    c["baseline_run"] = "../fig15";
+    CHECK_THAT(refusal(document(c)), Catch::Contains("/claims/0/baseline_run"));
+
+    c = one_claim();
+    c.erase("baselines");
+    c["reference"] = 19;
+    c["baseline_run"] = "fig15";  // no baselines to read from it
+    CHECK_THAT(refusal(document(c)), Catch::Contains("claims.json") && Catch::Contains("/claims/0"));
+}
+
 TEST_CASE("claims file: the shipped paper claims are valid") {
     const auto claims = read_claims(std::string(EBNN_SOURCE_DIR) + "/examples/paper/claims.json");
     CHECK(claims.size() >= 10);

@@ -284,6 +284,35 @@ TEST_CASE("claims: pairs by seed, leaving out a seed missing on one side") {
                           Catch::Contains("runs/r"));
 }
 
+TEST_CASE("claims: baselines from another run folder, paired by seed, named with the folder") {
+    // Same variant name in both folders; fig15's runs are 0.1 better on seeds 1, 2, 3.
+    const std::vector<RunResult> fig17{run("EBNN", 1, {0.5}), run("EBNN", 2, {0.6}), run("EBNN", 3, {0.7})};
+    const std::vector<RunResult> fig15{run("EBNN", 3, {0.8}), run("EBNN", 2, {0.7}), run("EBNN", 1, {0.6}),
+                                       run("induction", 1, {0.0})};
+    auto c = claim(measure(Kind::mean_test_success), {"EBNN"}, {"EBNN"}, E::not_less);
+    c.run = "fig17";
+    c.baseline_run = "fig15";
+    const auto rows = evaluate_claim(c, fig17, "runs/fig17", fig15, "runs/fig15", fast());
+    REQUIRE(rows.size() == 1);
+    const auto& r = rows[0];
+    CHECK(r.variant == "EBNN");
+    CHECK(r.baseline == "fig15/EBNN");
+    CHECK(r.claim.run == "fig17");
+    CHECK(r.pairs == 3);
+    CHECK(r.baseline_runs == 3);
+    CHECK(r.comparison.value == Approx(-0.1));  // by seed, not by position
+    CHECK(r.comparison.ci.lo == Approx(-0.1));
+    CHECK(r.verdict == V::does_not_hold);  // all below 0
+
+    // Within one folder the variant's own runs would be its baseline: the
+    // baselines really come from the other vector.
+    CHECK_THROWS_WITH(evaluate_claim(c, fig17, "runs/fig17", {run("EBNN", 7, {0.1})}, "runs/fig15"),
+                      Catch::Contains("share no seed") && Catch::Contains("runs/fig17") &&
+                          Catch::Contains("runs/fig15"));
+    CHECK_THROWS_WITH(evaluate_claim(c, fig17, "runs/fig17", {run("induction", 1, {0.1})}, "runs/fig15"),
+                      Catch::Contains("/baselines/0") && Catch::Contains("run folder runs/fig15 has no variant 'EBNN'"));
+}
+
 TEST_CASE("claims: every variant against every baseline, then against the reference") {
     const std::vector<RunResult> runs{run("v1", 1, {0.95}), run("v1", 2, {0.97}), run("v2", 1, {0.5}),
                                       run("v2", 2, {0.6}),  run("b1", 1, {0.1}),  run("b1", 2, {0.2}),

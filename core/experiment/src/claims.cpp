@@ -125,10 +125,10 @@ ClaimRow row_base(const Claim& c, const std::string& variant, const Side& v, con
 }
 
 ClaimRow paired_row(const Claim& c, const std::string& variant, const Side& v, const std::string& baseline,
-                    const Side& b, std::size_t baseline_index, const std::string& folder,
+                    const Side& b, std::size_t baseline_index, const std::string& folders,
                     const BootstrapSettings& settings) {
     ClaimRow row = row_base(c, variant, v, settings);
-    row.baseline = baseline;
+    row.baseline = c.baseline_run.empty() || c.baseline_run == c.run ? baseline : c.baseline_run + "/" + baseline;
     row.baseline_runs = static_cast<int>(b.runs.size());
     row.baseline_value = estimate_of(b.values, settings);
     row.baseline_reached = reached_of(c, b);
@@ -144,8 +144,8 @@ ClaimRow paired_row(const Claim& c, const std::string& variant, const Side& v, c
                 break;
             }
     if (pv.empty())
-        throw Error(fmt::format("{}/baselines/{}: variant '{}' and baseline '{}' share no seed in run folder {}", c.at,
-                                baseline_index, variant, baseline, folder));
+        throw Error(fmt::format("{}/baselines/{}: variant '{}' and baseline '{}' share no seed in {}", c.at,
+                                baseline_index, variant, baseline, folders));
     row.pairs = static_cast<int>(pv.size());
     if (row.ratio) {
         row.null_value = c.reference.value_or(1.0);
@@ -306,15 +306,26 @@ ClaimHeading heading_of(const Claim& c) {
 
 std::vector<ClaimRow> evaluate_claim(const Claim& c, const std::vector<RunResult>& runs, const std::string& folder,
                                      const BootstrapSettings& settings) {
+    return evaluate_claim(c, runs, folder, runs, folder, settings);
+}
+
+std::vector<ClaimRow> evaluate_claim(const Claim& c, const std::vector<RunResult>& runs, const std::string& folder,
+                                     const std::vector<RunResult>& baseline_runs, const std::string& baseline_folder,
+                                     const BootstrapSettings& settings) {
     std::vector<Side> variants, baselines;
     for (std::size_t i = 0; i < c.variants.size(); ++i)
         variants.push_back(side_of(c, runs, folder, c.variants[i], fmt::format("{}/variants/{}", c.at, i)));
     for (std::size_t j = 0; j < c.baselines.size(); ++j)
-        baselines.push_back(side_of(c, runs, folder, c.baselines[j], fmt::format("{}/baselines/{}", c.at, j)));
+        baselines.push_back(side_of(c, baseline_runs, baseline_folder, c.baselines[j],
+                                    fmt::format("{}/baselines/{}", c.at, j)));
+    const std::string folders = baseline_folder == folder
+                                    ? "run folder " + folder
+                                    : fmt::format("run folders {} (variant) and {} (baseline)", folder, baseline_folder);
     std::vector<ClaimRow> rows;
     for (std::size_t i = 0; i < c.variants.size(); ++i)
         for (std::size_t j = 0; j < c.baselines.size(); ++j)
-            rows.push_back(paired_row(c, c.variants[i], variants[i], c.baselines[j], baselines[j], j, folder, settings));
+            rows.push_back(
+                paired_row(c, c.variants[i], variants[i], c.baselines[j], baselines[j], j, folders, settings));
     if (c.reference && !is_ratio(c.measure))
         for (std::size_t i = 0; i < c.variants.size(); ++i)
             rows.push_back(reference_row(c, c.variants[i], variants[i], settings));

@@ -56,14 +56,17 @@ Claim claim_of(const json& c, const std::string& at) {
     out.source = c["source"].get<std::string>();
     out.claim = c["claim"].get<std::string>();
     out.run = c["run"].get<std::string>();
+    if (c.contains("baseline_run")) out.baseline_run = c["baseline_run"].get<std::string>();
     out.variants = c["variants"].get<std::vector<std::string>>();
     if (c.contains("baselines")) out.baselines = c["baselines"].get<std::vector<std::string>>();
     if (c.contains("reference")) out.reference = c["reference"].get<double>();
     out.measure = measure_of(c["measure"]);
     out.expect = expectation_of(c["expect"].get<std::string>());
     if (c.contains("margin")) out.margin = c["margin"].get<double>();
-    // What the schema cannot say.
-    for (std::size_t j = 0; j < out.baselines.size(); ++j)
+    // What the schema cannot say. From another run folder a baseline may
+    // share a variant's name: they are different runs.
+    const bool same_folder = out.baseline_run.empty() || out.baseline_run == out.run;
+    for (std::size_t j = 0; same_folder && j < out.baselines.size(); ++j)
         if (std::find(out.variants.begin(), out.variants.end(), out.baselines[j]) != out.variants.end())
             throw ConfigError(fmt::format("{}/baselines/{}: '{}' is also one of the variants; a variant is not "
                                           "compared with itself",

@@ -59,6 +59,9 @@ ClaimVerdict claim_verdict(ClaimExpectation expect, Interval ci, double margin, 
 struct Claim {
     std::string id, figure, source, claim;
     std::string run;  ///< run folder name under RUNS_DIR
+    /// The baselines' run folder under RUNS_DIR when not `run` (empty: `run`),
+    /// e.g. Fig. 17's static alpha against Fig. 15's LOB*, same seeds.
+    std::string baseline_run;
     std::vector<std::string> variants;
     std::vector<std::string> baselines;  ///< paired by seed with every variant
     /// A fixed value to compare with: for a difference measure one more row
@@ -116,7 +119,7 @@ ClaimHeading heading_of(const Claim& claim);
 struct ClaimRow {
     ClaimHeading claim;
     std::string variant;
-    std::string baseline;        ///< a variant name, or "= <reference>"
+    std::string baseline;        ///< a variant name, "<baseline_run>/<name>" from another folder, or "= <reference>"
     bool against_reference = false;
     int variant_runs = 0, baseline_runs = 0;
     Estimate variant_value, baseline_value;      ///< means over each one's runs
@@ -135,5 +138,11 @@ struct ClaimRow {
 /// variant or baseline has no runs, or a pair shares no seed.
 std::vector<ClaimRow> evaluate_claim(const Claim& claim, const std::vector<RunResult>& runs,
                                      const std::string& folder, const BootstrapSettings& settings = {});
+
+/// As above with the baselines' runs from another run folder
+/// (Claim::baseline_run), paired with the variants' by seed.
+std::vector<ClaimRow> evaluate_claim(const Claim& claim, const std::vector<RunResult>& runs,
+                                     const std::string& folder, const std::vector<RunResult>& baseline_runs,
+                                     const std::string& baseline_folder, const BootstrapSettings& settings = {});
 
 }  // namespace ebnn::experiment
