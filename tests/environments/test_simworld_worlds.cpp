@@ -100,21 +100,14 @@ TEST_CASE("simworld worlds: the transfer configs run in the worlds as written") 
 TEST_CASE("simworld worlds: the Fig. 15 world configs are fig15.json in the world, with the tuned baseline as shipped") {
     const fs::path paper = fs::path(EBNN_SOURCE_DIR) / "examples" / "paper" / "configs";
     const json fig15 = ebnn::load_json_file(paper / "fig15.json");
-    const json tuned_config = ebnn::load_json_file(paper / "fig13-tuned-baseline.json");
-    json tuned;
-    for (const auto& v : tuned_config["variants"])
-        if (v["name"] == "induction (tuned)") tuned = v;
-    REQUIRE(tuned.is_object());
     for (const auto& name : kFig15Worlds) {
         const fs::path path = paper / "worlds" / ("fig15-" + name + ".json");
         INFO("config " << path.string());
         const json c = ebnn::load_json_file(path);
         CHECK(c["environment"]["params"] == ebnn::load_json_file(kWorlds / (name + ".json")));
-        // Not retuned in the new world: the variant chosen in the paper's world, verbatim.
-        REQUIRE(c["variants"].size() == fig15["variants"].size() + 1);
-        CHECK(c["variants"][0] == fig15["variants"][0]);
-        CHECK(c["variants"][1] == tuned);
-        for (std::size_t i = 1; i < fig15["variants"].size(); ++i) CHECK(c["variants"][i + 1] == fig15["variants"][i]);
+        // fig15.json's variants verbatim: the tuned induction is the one chosen in the paper's world, not retuned.
+        CHECK(c["variants"] == fig15["variants"]);
+        CHECK(c["variants"][1]["name"] == "induction (tuned)");
         for (const char* key : {"domain_theory", "q_function", "arbitration", "learner", "evaluation"})
             CHECK(c[key] == fig15[key]);
         CHECK(c["summary"]["baseline"] == "induction");
