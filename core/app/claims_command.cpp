@@ -1,4 +1,5 @@
-// `ebnn claims CLAIMS.json --runs RUNS_DIR --out claims.csv [--markdown claims.md] [--rows FILE.csv]...`:
+// `ebnn claims CLAIMS.json --runs RUNS_DIR --out claims.csv [--markdown claims.md] [--verdicts verdicts.md]
+//   [--rows FILE.csv]...`:
 // every claim of CLAIMS.json (schemas/claims.schema.json) measured on the
 // finished run folders under RUNS_DIR, each variant against each baseline
 // paired by seed, with intervals, a Wilcoxon test and the protocol's
@@ -29,6 +30,7 @@ struct ClaimsArgs {
     std::string runs;
     std::string out;
     std::string markdown;
+    std::string verdicts;
     std::vector<std::string> rows;  ///< claims.csv files whose rows follow
 };
 
@@ -69,6 +71,7 @@ int claims(const ClaimsArgs& args, const GlobalOptions& global) {
     rows.insert(rows.end(), extra.begin(), extra.end());
     write_file_atomically(args.out, experiment::claims_csv(rows));
     if (!args.markdown.empty()) write_file_atomically(args.markdown, experiment::claims_markdown(rows));
+    if (!args.verdicts.empty()) write_file_atomically(args.verdicts, experiment::claims_verdicts_markdown(rows));
     std::cout << fmt::format("{}: {} claim(s), {} comparison(s) on the runs under {}{}\n", args.claims, claims.size(),
                              measured, args.runs,
                              args.rows.empty() ? std::string()
@@ -76,6 +79,7 @@ int claims(const ClaimsArgs& args, const GlobalOptions& global) {
                                                              fmt::join(args.rows, ", ")))
               << experiment::claims_text(rows) << args.out << "\n";
     if (!args.markdown.empty()) std::cout << args.markdown << "\n";
+    if (!args.verdicts.empty()) std::cout << args.verdicts << "\n";
     return kExitSuccess;
 }
 
@@ -92,6 +96,9 @@ const CommandRegistration registration{"claims", [](CLI::App& app, const GlobalO
         ->type_name("RUNS_DIR");
     cmd->add_option("--out", args->out, "CSV to write: one row per variant x baseline")->required()->type_name("FILE");
     cmd->add_option("--markdown", args->markdown, "Also write the rows as one Markdown table")->type_name("FILE");
+    cmd->add_option("--verdicts", args->verdicts,
+                    "Also write one Markdown line per claim and baseline: the result and the verdict")
+        ->type_name("FILE");
     cmd->add_option("--rows", args->rows,
                     "A claims.csv of rows measured elsewhere (e.g. ebnn-cup's) to append to both outputs; repeatable")
         ->type_name("FILE.csv");

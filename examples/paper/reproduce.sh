@@ -107,7 +107,9 @@ fi
 if want tables; then
     examples/paper/summarize.sh "$runs" "$results"
     if [[ $mode == full ]]; then  # the quick configs lack the tuned induction the claims compare with
-        "$ebnn" claims examples/paper/claims.json --runs "$runs" --out "$results/claims.csv" --markdown "$results/claims.md"
+        cup_rows=(); [[ -f $runs/cup/claims.csv ]] && cup_rows=(--rows "$runs/cup/claims.csv")
+        "$ebnn" claims examples/paper/claims.json --runs "$runs" --out "$results/claims.csv" \
+            --markdown "$results/claims.md" --verdicts "$results/verdicts.md" "${cup_rows[@]}" > /dev/null
     fi
     (( plots )) && { examples/paper/plot.sh "$results" "[$mode]" --runs "$runs" --ebnn "$ebnn" || true; }
     (( plots )) && paper_pictures

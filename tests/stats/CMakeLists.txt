@@ -4,7 +4,7 @@
 # the learning curves of `ebnn plot` and the command itself; `ebnn inspect-dt`;
 # `ebnn claims` (measures, verdicts, the claims file, the command on a real run).
 ebnn_add_test(NAME test_stats SOURCES statistics_test.cpp summary_test.cpp summary_config_test.cpp
-  learning_curves_test.cpp rank_correlation_test.cpp claims_test.cpp claims_file_test.cpp claims_csv_test.cpp)
+  learning_curves_test.cpp rank_correlation_test.cpp claims_test.cpp claims_file_test.cpp claims_csv_test.cpp claims_verdicts_test.cpp)
 target_include_directories(test_stats PRIVATE "${PROJECT_SOURCE_DIR}/tests/rl")
 if(TARGET ebnn_test_plugins)
   add_dependencies(test_stats ebnn_test_plugins)

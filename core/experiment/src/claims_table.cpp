@@ -101,6 +101,56 @@ std::string claims_markdown(const std::vector<ClaimRow>& rows) {
     return out;
 }
 
+std::string claims_verdicts_markdown(const std::vector<ClaimRow>& rows) {
+    // Group the rows by (claim, baseline), keeping first-appearance order.
+    std::vector<std::vector<const ClaimRow*>> groups;
+    for (const auto& r : rows) {
+        auto same = [&](const std::vector<const ClaimRow*>& g) {
+            return g.front()->claim.id == r.claim.id && g.front()->baseline == r.baseline;
+        };
+        auto it = std::find_if(groups.begin(), groups.end(), same);
+        if (it == groups.end())
+            groups.push_back({&r});
+        else
+            it->push_back(&r);
+    }
+    std::string out = "| figure | claim | against | result [95 % CI] | verdict |\n|---|---|---|---|---|\n";
+    for (const auto& g : groups) {
+        const ClaimRow& first = *g.front();
+        std::string result, verdict;
+        if (g.size() == 1) {
+            result = fmt::format("{}: {} vs {}; {} ({} {}{})", first.variant, with_ci(first.variant_value),
+                                 first.against_reference ? shown(first.baseline_value.value)
+                                                         : with_ci(first.baseline_value),
+                                 comparison_text(first), first.pairs, first.against_reference ? "runs" : "pairs",
+                                 first.test ? fmt::format(", p {}", p_text(first)) : std::string());
+            verdict = fmt::format("**{}**", to_string(first.verdict));
+        } else {
+            const auto [lo, hi] = std::minmax_element(g.begin(), g.end(), [](const ClaimRow* a, const ClaimRow* b) {
+                return a->comparison.value < b->comparison.value;
+            });
+            // Rows differ by variant, or (rows from elsewhere, e.g. the cup's) by measure.
+            const bool same_variant =
+                std::all_of(g.begin(), g.end(), [&](const ClaimRow* r) { return r->variant == first.variant; });
+            auto label = [&](const ClaimRow* r) { return same_variant ? r->claim.measure : r->variant; };
+            result = fmt::format("{} rows ({} … {}): {}{} to {}", g.size(), label(g.front()), label(g.back()),
+                                 first.ratio ? "from " : "paired difference from ", comparison_text(**lo),
+                                 comparison_text(**hi));
+            constexpr std::pair<ClaimVerdict, const char*> plural[] = {
+                {ClaimVerdict::holds, "hold"}, {ClaimVerdict::does_not_hold, "do not hold"},
+                {ClaimVerdict::inconclusive, "inconclusive"}};
+            for (const auto& [v, name] : plural) {
+                const auto n = std::count_if(g.begin(), g.end(), [v](const ClaimRow* r) { return r->verdict == v; });
+                if (n) verdict += fmt::format("{}{} {}", verdict.empty() ? "" : ", ", n, name);
+            }
+        }
+        out += fmt::format("| {} | {} | {} | {} | {} |\n", markdown_cell(first.claim.figure),
+                           markdown_cell(first.claim.claim), markdown_cell(first.baseline), markdown_cell(result),
+                           verdict);
+    }
+    return out;
+}
+
 std::string claims_text(const std::vector<ClaimRow>& rows) {
     std::size_t id_w = 8, v_w = 7, b_w = 8;
     for (const auto& r : rows) {

@@ -35,6 +35,14 @@ std::vector<ClaimRow> read_claims_csv(const std::filesystem::path& file);
 /// paired difference [CI], p, verdict.
 std::string claims_markdown(const std::vector<ClaimRow>& rows);
 
+/// One line per claim and baseline, for a README: the claim, what it was
+/// compared with, the result (with one variant its statistic, the paired
+/// difference or ratio with its interval and p; with several, the range of
+/// those estimates) and the verdict (with several variants, how many rows
+/// hold, do not hold or are inconclusive). Claims in file order, baselines
+/// in the order they first appear.
+std::string claims_verdicts_markdown(const std::vector<ClaimRow>& rows);
+
 /// The table printed by the command: claim id, variant, baseline, the
 /// comparison with its interval, p and the verdict.
 std::string claims_text(const std::vector<ClaimRow>& rows);
