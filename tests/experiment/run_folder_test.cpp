@@ -184,6 +184,12 @@ TEST_CASE("ebnn run --resume refuses a run of another config, naming what differ
     Toy other(toy_config(2));
     CHECK_THROWS_WITH(other.run(toy.dir / "out", experiment::ExistingRun::resume),
                       Contains("cannot resume") && Contains("/learner/episodes: 3 there, 2 now"));
+    // More seeds: json::diff names the array's end ("/seeds/-"); the message names the array and both values.
+    json more_seeds = toy_config();
+    more_seeds["seeds"] = {3, 4, 5};
+    Toy longer(more_seeds);
+    CHECK_THROWS_WITH(longer.run(toy.dir / "out", experiment::ExistingRun::resume),
+                      Contains("at /seeds: [3,4] there, [3,4,5] now"));
     // Only the thread count may differ.
     experiment::RunOptions options;
     options.threads = 2;

@@ -114,7 +114,9 @@ void check_same_config(const fs::path& out, const json& config) {
     const json now = comparable(config);
     if (old == now) return;
     const json patch = json::diff(old, now);
-    const std::string path = patch.empty() ? "" : patch[0].value("path", "");
+    std::string path = patch.empty() ? "" : patch[0].value("path", "");
+    // An element added to an array is at ".../-" (its end), which names no value: name the array.
+    if (path.ends_with("/-")) path.resize(path.size() - 2);
     std::string was = "(none)", is = "(none)";
     try {
         const json::json_pointer pointer(path);
