@@ -151,6 +151,25 @@ TEST_CASE("claims: the speed-up is the mean over levels of the ratio of mean exa
     CHECK(speedup(pv, pb, m) == Approx((70.0 / 25.0 + 80.0 / 30.0) / 2.0));
 }
 
+TEST_CASE("claims: the speed-up counts a run that never reaches a level with all its steps, or leaves its pair out") {
+    auto m = measure(Kind::speedup);
+    m.levels = {0.5};
+    m.window = 1;
+    // Pair 1: 10 vs 40 examples; pair 2: the baseline never gets there (step at 11 > 10 episodes: 100 steps).
+    const std::vector<RunResult> v{step_run("v", 1, 1), step_run("v", 2, 2)};
+    const std::vector<RunResult> b{step_run("b", 1, 4), step_run("b", 2, 11)};
+    const std::vector<const RunResult*> pv{&v[0], &v[1]}, pb{&b[0], &b[1]};
+    CHECK(speedup(pv, pb, m) == Approx(140.0 / 30.0));  // count: a lower bound for the baseline
+    m.unreached = ClaimMeasure::Unreached::exclude;
+    CHECK(speedup(pv, pb, m) == Approx(40.0 / 10.0));  // exclude: pair 1 only
+    CHECK(describe(m) == "speedup(levels=0.5,window=1,unreached=exclude)");
+    // A level no pair reaches is left out of the mean; none reached at all is an error.
+    m.levels = {0.5, 0.99};
+    const std::vector<RunResult> flat{step_run("b", 1, 11), step_run("b", 2, 11)};
+    const std::vector<const RunResult*> pf{&flat[0], &flat[1]};
+    CHECK_THROWS_WITH(speedup(pv, pf, m), Catch::Contains("no pair of runs reaches any of the levels"));
+}
+
 TEST_CASE("claims: the ratio's interval resamples seeds in pairs") {
     ClaimMeasure m = measure(Kind::speedup);
     m.levels = {1.0};

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -49,7 +50,11 @@ ExamplesTable examples_table(const std::vector<const RunResult*>& runs, const Cl
     ExamplesTable out;
     for (const auto* r : runs) {
         std::vector<double> row;
-        for (double level : m.levels) row.push_back(reach_level(*r, level, m.window).examples);
+        for (double level : m.levels) {
+            const LevelReach reach = reach_level(*r, level, m.window);
+            const bool left_out = !reach.reached && m.unreached == ClaimMeasure::Unreached::exclude;
+            row.push_back(left_out ? std::numeric_limits<double>::quiet_NaN() : reach.examples);
+        }
         out.push_back(std::move(row));
     }
     return out;
@@ -57,16 +62,28 @@ ExamplesTable examples_table(const std::vector<const RunResult*>& runs, const Cl
 
 // The speed-up over the picked pairs (indices into both tables): per level
 // mean baseline examples / mean variant examples, then the mean over levels.
+// A NaN entry (a run left out at that level: ClaimMeasure::unreached)
+// leaves out its pair there; a level without pairs is left out of the mean.
 double speedup_of(const ExamplesTable& variant, const ExamplesTable& baseline, std::span<const std::size_t> picks) {
     const std::size_t levels = variant.front().size();
     double sum = 0;
+    int counted = 0;
     for (std::size_t l = 0; l < levels; ++l) {
         double v = 0, b = 0;
-        for (std::size_t i : picks) v += variant[i][l], b += baseline[i][l];
+        int pairs = 0;
+        for (std::size_t i : picks) {
+            if (std::isnan(variant[i][l]) || std::isnan(baseline[i][l])) continue;
+            v += variant[i][l];
+            b += baseline[i][l];
+            ++pairs;
+        }
+        if (pairs == 0) continue;
         if (!(v > 0)) throw Error("speedup: the variant's runs have no training steps up to a level");
         sum += b / v;
+        ++counted;
     }
-    return sum / static_cast<double>(levels);
+    if (counted == 0) throw Error("speedup: no pair of runs reaches any of the levels");
+    return sum / counted;
 }
 
 std::vector<const RunResult*> runs_of(const std::vector<RunResult>& runs, const std::string& variant) {
@@ -186,7 +203,9 @@ std::string describe(const ClaimMeasure& m) {
     switch (m.kind) {
         case Kind::episodes_to_level:
         case Kind::examples_to_level: return out + fmt::format("(level={},window={})", m.level, m.window);
-        case Kind::speedup: return out + fmt::format("(levels={},window={})", fmt::join(m.levels, ";"), m.window);
+        case Kind::speedup:
+            return out + fmt::format("(levels={},window={}{})", fmt::join(m.levels, ";"), m.window,
+                                     m.unreached == ClaimMeasure::Unreached::exclude ? ",unreached=exclude" : "");
         case Kind::condition_success: return out + "(" + m.condition + ")";
         default: return out;
     }

@@ -45,6 +45,7 @@ ClaimMeasure measure_of(const json& m) {
     if (m.contains("window")) out.window = m["window"].get<int>();
     if (m.contains("levels")) out.levels = m["levels"].get<std::vector<double>>();
     if (m.contains("condition")) out.condition = m["condition"].get<std::string>();
+    if (m.value("unreached", "count") == "exclude") out.unreached = ClaimMeasure::Unreached::exclude;
     return out;
 }
 

@@ -30,6 +30,10 @@ struct ClaimMeasure {
     int window = 3;                                               ///< *_to_level, speedup
     std::vector<double> levels{0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8};  ///< speedup
     std::string condition;                                        ///< condition_success
+    /// speedup: a run that never reaches a level counts with all its steps
+    /// (a lower bound), or the pairs where either never does are left out
+    /// at that level (levels no pair reaches are left out of the mean).
+    enum class Unreached { count, exclude } unreached = Unreached::count;
 };
 
 /// The measure's name and settings, e.g. "episodes_to_level(level=0.8,window=3)".
