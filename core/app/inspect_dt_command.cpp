@@ -163,10 +163,11 @@ const CommandRegistration registration{"inspect-dt", [](CLI::App& app, const Glo
         const fs::path csv = args->csv.empty() ? fs::path(out).replace_extension(".csv") : fs::path(args->csv);
         write_file_atomically(csv, slopes_csv(J));
         std::cout << csv.string() << "\n";
+        // A long observation does not fit the title; it is printed above and in the CSV.
+        const std::string at = x.size() <= 8 ? vec(x) : fmt::format("a {}-value observation", x.size());
         const std::string title = fmt::format("slopes of action model {} ({}) at {}\nwhite: positive, black: "
                                               "negative, area: magnitude (largest {:.3g})",
-                                              args->action, expected.env_plugin, vec(x),
-                                              J.cwiseAbs().maxCoeff());
+                                              args->action, expected.env_plugin, at, J.cwiseAbs().maxCoeff());
         const int size = static_cast<int>(std::clamp<Index>(120 * std::max(J.rows(), J.cols()), 640, 1400));
         gnuplot::draw(hinton_script(J, title), out, size + 160, size);
         std::cout << out.string() << "\n";

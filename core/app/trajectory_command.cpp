@@ -206,7 +206,7 @@ int trajectory(const TrajectoryArgs& args, const GlobalOptions& global) {
     gnuplot::terminal_for(out, 1, 1);  // a bad --out before anything is written
     write_file_atomically(csv, csv_of(paths));
     std::cout << csv.string() << "\n";
-    const std::string title = fmt::format("{}: {}, seed {}, greedy policy of the saved Q in '{}'\n"
+    const std::string title = fmt::format("{}: {}, seed {}\ngreedy policy of the saved Q in '{}'\n"
                                           "o: start, x: collision; gray: walls and obstacles, green: goal",
                                           run.plan.name, unit.variant->name, unit.seed, world.name);
     gnuplot::draw(gnuplot_script(paths, title, world.environment.plugin), out, 800, 900);

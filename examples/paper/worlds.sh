@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Figs. 13 and 15 repeated in two more simworld worlds (examples/paper/worlds.md):
 # for each world, configs/worlds/fig15-<world>.json on its seeds (31-60), then
-# per world in results/worlds/<world>/ the summaries, the learning curves
+# per world in results/full/worlds/<world>/ the summaries, the learning curves
 # (every variant; Fig. 13's three), the greedy paths of one saved Q, and
-# results/worlds/tables.md (worlds-table.sh).
+# results/full/worlds/tables.md (worlds-table.sh).
 #
 #   worlds.sh [--build DIR] [--runs DIR] [--results DIR] [--threads N] [--only LIST]
 #
@@ -11,7 +11,7 @@
 #   --runs      where run folders go (default: <repo>/runs/worlds, git-ignored); domain theories
 #               are cached in <runs>/domain-theory-cache; a run folder of an earlier invocation
 #               is resumed (only its missing units run; a complete one is only summarized)
-#   --results   summaries and pictures (default: examples/paper/results/worlds)
+#   --results   summaries and pictures (default: examples/paper/results/full/worlds)
 #   --threads   runs in parallel (default 2)
 #   --only      comma list of worlds (default: moved-goal-new-obstacle,top-goal-side-obstacle)
 #
@@ -37,7 +37,7 @@ while [[ $# -gt 0 ]]; do
     shift
 done
 runs=${runs:-$repo/runs/worlds}
-results=${results:-$here/results/worlds}
+results=${results:-$here/results/full/worlds}
 # Paths relative to the repository in what is printed and kept (as reproduce.sh).
 rel() { local p; p=$(realpath -m "$1"); [[ $p == "$repo"/* ]] && echo "${p#"$repo"/}" || echo "$p"; }
 runs=$(rel "$runs") results=$(rel "$results") build=$(rel "$build")

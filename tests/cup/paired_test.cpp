@@ -1,6 +1,7 @@
 // Paired statistics of the cup experiment: EBNN and backprop compared repeat
 // by repeat, only over pairs trained on the same objects from the same
-// initial weights; the protocol's verdict; the claims rows.
+// initial weights; the claims rows (the verdict's rule is
+// experiment::claim_verdict, tested in tests/stats).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -66,18 +67,6 @@ TEST_CASE("a pair must share its training objects and initial weights") {
                       Contains("no repeat in common"));
     CHECK_THROWS_WITH(paired_difference(row("x", {repeat(1, 0.5), repeat(1, 0.6)}), ebnn, Measure::accuracy),
                       Contains("repeat 1 appears twice"));
-}
-
-TEST_CASE("the verdict on 'greater' follows the protocol at its boundaries") {
-    CHECK(verdict_greater({0.001, 0.3}) == Verdict::holds);
-    CHECK(verdict_greater({0.01, 0.04}) == Verdict::holds);  // above 0 is tested first
-    CHECK(verdict_greater({-0.3, -0.001}) == Verdict::does_not_hold);
-    CHECK(verdict_greater({-0.05, 0.05}) == Verdict::does_not_hold);  // within +-0.05
-    CHECK(verdict_greater({0.0, 0.2}) == Verdict::inconclusive);       // touches 0
-    CHECK(verdict_greater({-0.051, 0.01}) == Verdict::inconclusive);
-    CHECK(verdict_greater({-0.01, 0.051}) == Verdict::inconclusive);
-    CHECK(verdict_greater({-0.01, 0.2}, 0.25) == Verdict::does_not_hold);
-    CHECK(std::string(to_string(Verdict::does_not_hold)) == "does not hold");
 }
 
 TEST_CASE("in the experiment every method of a repeat sees the same objects, and repeat k's seed is k's alone") {

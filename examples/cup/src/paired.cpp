@@ -48,29 +48,15 @@ PairedDifference paired_difference(const ResultRow& variant, const ResultRow& ba
     return d;
 }
 
-Verdict verdict_greater(const experiment::Interval& ci95, double margin) {
-    if (ci95.lo > 0.0) return Verdict::holds;
-    if (ci95.hi < 0.0 || (ci95.lo >= -margin && ci95.hi <= margin)) return Verdict::does_not_hold;
-    return Verdict::inconclusive;
-}
-
-const char* to_string(Verdict verdict) {
-    switch (verdict) {
-        case Verdict::holds: return "holds";
-        case Verdict::does_not_hold: return "does not hold";
-        case Verdict::inconclusive: break;
-    }
-    return "inconclusive";
-}
-
 std::vector<PairedRow> paired_vs_backprop(const ExperimentResults& results) {
     std::vector<PairedRow> rows;
     for (const auto& r : results.rows) {
         if (r.method == "backprop") continue;
         const auto& base = results.at("backprop", r.n);
         PairedRow p{r.method, r.n, paired_difference(r, base, Measure::accuracy),
-                    paired_difference(r, base, Measure::rms), Verdict::inconclusive};
-        p.more_accurate = verdict_greater(p.accuracy.ci95);
+                    paired_difference(r, base, Measure::rms)};
+        p.more_accurate = experiment::claim_verdict(experiment::ClaimExpectation::greater, p.accuracy.ci95, 0.05,
+                                                    false, 0.0);
         rows.push_back(std::move(p));
     }
     return rows;

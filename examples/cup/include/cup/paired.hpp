@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cup/experiment.hpp"
+#include "ebnn/experiment/claims.hpp"
 #include "ebnn/experiment/statistics.hpp"
 
 namespace ebnn::cup {
@@ -29,19 +30,14 @@ struct PairedDifference {
 /// initial weights (RepeatResult::training_data, init_seed): then it is no pair.
 PairedDifference paired_difference(const ResultRow& variant, const ResultRow& baseline, Measure measure);
 
-/// The protocol's verdict on "variant > baseline" from the paired interval:
-/// holds when it lies above 0; does not hold when it lies below 0 or within
-/// ±margin of 0; inconclusive otherwise (tested in this order).
-enum class Verdict { holds, does_not_hold, inconclusive };
-Verdict verdict_greater(const experiment::Interval& ci95, double margin = 0.05);
-const char* to_string(Verdict verdict);  ///< "holds", "does not hold", "inconclusive"
-
 /// One scenario against backprop at one n.
 struct PairedRow {
     std::string method;
     std::size_t n = 0;
     PairedDifference accuracy, rms;
-    Verdict more_accurate = Verdict::inconclusive;  ///< verdict_greater on the accuracy difference
+    /// The protocol's verdict on "more accurate than backprop" from the
+    /// accuracy difference's interval (experiment::claim_verdict, greater, margin 0.05).
+    experiment::ClaimVerdict more_accurate = experiment::ClaimVerdict::inconclusive;
 };
 
 /// Every scenario of `results` against "backprop", in the order of its rows.
