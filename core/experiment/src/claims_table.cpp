@@ -139,7 +139,8 @@ std::string claims_verdicts_markdown(const std::vector<ClaimRow>& rows) {
             constexpr std::pair<ClaimVerdict, const char*> plural[] = {
                 {ClaimVerdict::holds, "hold"}, {ClaimVerdict::does_not_hold, "do not hold"},
                 {ClaimVerdict::inconclusive, "inconclusive"}};
-            for (const auto& [v, name] : plural) {
+            for (const auto& [kind, name] : plural) {
+                const ClaimVerdict v = kind;  // clang 14 cannot capture a structured binding (C++20 can)
                 const auto n = std::count_if(g.begin(), g.end(), [v](const ClaimRow* r) { return r->verdict == v; });
                 if (n) verdict += fmt::format("{}{} {}", verdict.empty() ? "" : ", ", n, name);
             }
