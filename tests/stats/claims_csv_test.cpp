@@ -10,6 +10,7 @@
 #include "ebnn/experiment/claims.hpp"
 #include "ebnn/experiment/claims_table.hpp"
 #include "ebnn/experiment/csv.hpp"
+#include "claims_test_support.hpp"
 
 using namespace ebnn;
 using namespace ebnn::experiment;
@@ -17,18 +18,9 @@ using Kind = ClaimMeasure::Kind;
 
 namespace {
 
+// Training steps that differ by seed, so that the speed-up is not 1.
 RunResult run(const std::string& variant, std::uint64_t seed, std::vector<double> success) {
-    RunResult r;
-    r.variant = variant;
-    r.seed = seed;
-    for (std::size_t i = 0; i < success.size(); ++i) {
-        EpisodeRecord e;
-        e.episode = static_cast<int>(i + 1);
-        e.steps = 10 + static_cast<int>(seed);
-        e.test_success = success[i];
-        r.episodes.push_back(e);
-    }
-    return r;
+    return test::run(variant, seed, std::move(success), 10 + static_cast<int>(seed));
 }
 
 // Rows of every comparison: a difference and a reference row (mean

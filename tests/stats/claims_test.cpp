@@ -8,6 +8,7 @@
 #include "ebnn/error.hpp"
 #include "ebnn/experiment/claims.hpp"
 #include "ebnn/experiment/claims_table.hpp"
+#include "claims_test_support.hpp"
 
 using namespace ebnn;
 using namespace ebnn::experiment;
@@ -17,20 +18,7 @@ using V = ClaimVerdict;
 
 namespace {
 
-// A run with these test successes, `steps` training steps in every episode.
-RunResult run(const std::string& variant, std::uint64_t seed, std::vector<double> success, int steps = 10) {
-    RunResult r;
-    r.variant = variant;
-    r.seed = seed;
-    for (std::size_t i = 0; i < success.size(); ++i) {
-        EpisodeRecord e;
-        e.episode = static_cast<int>(i + 1);
-        e.steps = steps;
-        e.test_success = success[i];
-        r.episodes.push_back(e);
-    }
-    return r;
-}
+using test::run;
 
 // A run that reaches success 1 at episode `at` (0 before), of `episodes`.
 RunResult step_run(const std::string& variant, std::uint64_t seed, int at, int episodes = 10, int steps = 10) {
