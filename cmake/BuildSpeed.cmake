@@ -15,6 +15,14 @@ else()
 endif()
 option(EBNN_PRECOMPILE_HEADERS "Precompile the heavy common headers (test targets; every target of a sanitizer build)" ${_ebnn_pch_default})
 
+#   -DEBNN_UNITY_BUILD_TESTS=ON|OFF   each test program's files compiled
+#       as batches of 8 (CMake's unity build): one parse of the common
+#       headers and one instantiation of their templates per batch. Default
+#       ON. A file's anonymous namespace and `using` lines are then shared
+#       with the other files of its batch, so helpers of different test
+#       files need different names.
+option(EBNN_UNITY_BUILD_TESTS "Compile each test program's files in batches of 8 (one parse of the common headers per batch)" ON)
+
 # What nearly every file includes, directly or through ebnn/types.hpp and
 # the JSON-reading headers: parsing these costs 4-5 s per file, more than
 # most files' own code. The headers of this project stay out (a change to one
@@ -51,7 +59,8 @@ endfunction()
 
 # ebnn_speed_up_build(): call once, at the end of the top-level CMakeLists.txt.
 #  - Test code (targets defined under tests/) builds at -O2 instead of -O3 in
-#    Release: it drives the core and plugins, which keep their flags.
+#    Release, and as unity batches (EBNN_UNITY_BUILD_TESTS): it drives the
+#    core and plugins, which keep their flags and their one file per object.
 #  - Precompiled headers (EBNN_PRECOMPILE_HEADERS, plus Catch2 for the
 #    targets that link it): for every target of 3+ files in a sanitizer
 #    build (EBNN_SANITIZE), whose code is only tested; turned on in another
@@ -72,6 +81,7 @@ function(ebnn_speed_up_build)
     endif()
     if(is_test_code)
       target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O2>)
+      set_target_properties(${target} PROPERTIES UNITY_BUILD ${EBNN_UNITY_BUILD_TESTS} UNITY_BUILD_BATCH_SIZE 8)
     endif()
     if(NOT EBNN_PRECOMPILE_HEADERS OR NOT (is_test_code OR EBNN_SANITIZE))
       continue()

@@ -5,12 +5,13 @@
 
 #include "cup/ebl_demo.hpp"
 #include "cup/features.hpp"
+#include "cup_test_support.hpp"
 
 using namespace ebnn::cup;
 
 namespace {
-std::vector<std::string> features() { return {feature_names().begin(), feature_names().end()}; }
-HornTheory theory(const char* file) { return HornTheory::load(std::string(EBNN_CUP_SOURCE_DIR "/") + file, features()); }
+using ebnn::cup::test::feature_list;
+HornTheory load_theory(const char* file) { return HornTheory::load(std::string(EBNN_CUP_SOURCE_DIR "/") + file, feature_list()); }
 std::vector<std::string> learned(const EblOutcome& o) {
     std::vector<std::string> out;
     for (const auto& r : o.memory.rules()) out.push_back(to_string(r));
@@ -34,7 +35,7 @@ TEST_CASE("Fig. 1(a) holds the four examples exactly as printed in the paper") {
 
 TEST_CASE("EBL with the correct theory learns exactly the paper's two rules") {
     std::ostringstream log;
-    const auto outcome = run_ebl(theory("cup.rules"), figure1_examples(), log);
+    const auto outcome = run_ebl(load_theory("cup.rules"), figure1_examples(), log);
     CHECK(outcome.positives == 2);
     CHECK(outcome.explained == 2);
     CHECK(outcome.negatives_proved == 0);
@@ -50,7 +51,7 @@ TEST_CASE("EBL with the correct theory learns exactly the paper's two rules") {
 }
 
 TEST_CASE("explain builds a proof tree whose leaves are the weakest precondition") {
-    const auto t = theory("cup.rules");
+    const auto t = load_theory("cup.rules");
     const auto proof = explain(t, "is_cup", facts(figure1_examples()[3].object));
     REQUIRE(proof);
     REQUIRE(proof->rule);
@@ -72,7 +73,7 @@ TEST_CASE("refine keeps no duplicates, whatever the body order") {
     CHECK(memory.rules().size() == 3);
     // Re-running EBL on the same examples learns nothing new.
     std::ostringstream log;
-    auto outcome = run_ebl(theory("cup.rules"), figure1_examples(), log);
+    auto outcome = run_ebl(load_theory("cup.rules"), figure1_examples(), log);
     const auto twice = outcome.memory.rules();
     for (const auto& r : twice) CHECK_FALSE(outcome.memory.refine(r));
     CHECK(outcome.memory.rules().size() == 2);
@@ -80,7 +81,7 @@ TEST_CASE("refine keeps no duplicates, whatever the body order") {
 
 TEST_CASE("a missing rule: EBL cannot explain the Styrofoam cup and misses such cups") {
     std::ostringstream log;
-    const auto outcome = run_ebl(theory("cup-missing.rules"), figure1_examples(), log);
+    const auto outcome = run_ebl(load_theory("cup-missing.rules"), figure1_examples(), log);
     CHECK(outcome.explained == 1);
     CHECK(learned(outcome) == std::vector<std::string>{"is_cup :- is_light, has_handle, open_vessel, flat_bottom."});
     CHECK(log.str().find("CANNOT explain") != std::string::npos);
@@ -91,7 +92,7 @@ TEST_CASE("a missing rule: EBL cannot explain the Styrofoam cup and misses such 
 
 TEST_CASE("a wrong rule: EBL learns over-general rules and 'proves' a negative example") {
     std::ostringstream log;
-    const auto outcome = run_ebl(theory("cup-wrong.rules"), figure1_examples(), log);
+    const auto outcome = run_ebl(load_theory("cup-wrong.rules"), figure1_examples(), log);
     CHECK(outcome.explained == 2);
     CHECK(outcome.negatives_proved == 1);  // Fig. 1(a) example 3: open, but no flat bottom
     CHECK(learned(outcome) == std::vector<std::string>{"is_cup :- is_light, has_handle, open_vessel.",

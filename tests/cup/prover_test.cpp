@@ -7,15 +7,16 @@
 
 #include "cup/ebl_demo.hpp"
 #include "cup/features.hpp"
+#include "cup_test_support.hpp"
 
 using namespace ebnn::cup;
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
 namespace {
-std::vector<std::string> features() { return {feature_names().begin(), feature_names().end()}; }
-HornTheory theory(const std::string& text, const RuleLimits& limits = {}) {
-    return HornTheory::parse(text, "t.rules", features(), limits);
+using ebnn::cup::test::feature_list;
+HornTheory parse_theory(const std::string& text, const RuleLimits& limits = {}) {
+    return HornTheory::parse(text, "t.rules", feature_list(), limits);
 }
 // Fig. 1(a) example 1: light, with a handle, open, flat bottom, blue, expensive.
 // "p7" (by appending: `"p" + std::to_string(i)` trips GCC 12's -Wrestrict).
@@ -47,9 +48,9 @@ std::string chain(int rules, bool bottom_up = false) {
     return text;
 }
 
-RuleFileError refusal(const std::string& text, const RuleLimits& limits = {}) {
+RuleFileError theory_refusal(const std::string& text, const RuleLimits& limits = {}) {
     try {
-        theory(text, limits);
+        parse_theory(text, limits);
     } catch (const RuleFileError& e) {
         return e;
     }
@@ -59,7 +60,7 @@ RuleFileError refusal(const std::string& text, const RuleLimits& limits = {}) {
 }  // namespace
 
 TEST_CASE("a diamond of 40 levels proves with one application per rule, and prints in linear size") {
-    const auto t = theory(diamond(40));
+    const auto t = parse_theory(diamond(40));
     const Facts f = example1();
     Prover prover(t, f);
     const auto proof = prover.prove("is_cup");
@@ -81,7 +82,7 @@ TEST_CASE("a diamond of 40 levels proves with one application per rule, and prin
 }
 
 TEST_CASE("a subproof used twice is printed in full once, then as 'proved above'") {
-    const auto t = theory("is_cup :- a, a, is_light.\na :- is_light.\n");
+    const auto t = parse_theory("is_cup :- a, a, is_light.\na :- is_light.\n");
     const auto proof = explain(t, "is_cup", example1());
     REQUIRE(proof);
     std::ostringstream printed;
@@ -101,7 +102,7 @@ TEST_CASE("failing alternatives: a subgoal that failed once is not tried again")
     for (int i = 0; i < 40; ++i)
         for (int k = 0; k < 2; ++k) text += p(i) + " :- " + p(i + 1) + ".\n";
     text += "p40 :- color_blue, color_red.\n";
-    const auto t = theory(text);
+    const auto t = parse_theory(text);
     for (const auto& ex : figure1_examples()) {
         const Facts f = facts(ex.object);
         Prover prover(t, f);
@@ -112,7 +113,7 @@ TEST_CASE("failing alternatives: a subgoal that failed once is not tried again")
 
 TEST_CASE("the first rule that succeeds wins, as without tabling") {
     // b's first rule fails (no Styrofoam in example 1); its second succeeds and is reused.
-    const auto t = theory("is_cup :- b, c.\nb :- made_of_Styrofoam.\nb :- has_handle.\nc :- b, open_vessel.\n");
+    const auto t = parse_theory("is_cup :- b, c.\nb :- made_of_Styrofoam.\nb :- has_handle.\nc :- b, open_vessel.\n");
     const Facts f = example1();
     Prover prover(t, f);
     const auto proof = prover.prove("is_cup");
@@ -124,7 +125,7 @@ TEST_CASE("the first rule that succeeds wins, as without tabling") {
 }
 
 TEST_CASE("a chain as deep as the limit proves, one rule deeper is refused, however it is written") {
-    const auto t = theory(chain(kMaxRuleDepth));
+    const auto t = parse_theory(chain(kMaxRuleDepth));
     const Facts f = example1();
     Prover prover(t, f);
     REQUIRE(prover.prove("is_cup"));
@@ -133,14 +134,14 @@ TEST_CASE("a chain as deep as the limit proves, one rule deeper is refused, howe
     // Top-down, the search path itself grows too long; bottom-up, every
     // predicate is already checked when its user is, and the depth adds up.
     for (const bool bottom_up : {false, true}) {
-        const auto e = refusal(chain(kMaxRuleDepth + 1, bottom_up));
+        const auto e = theory_refusal(chain(kMaxRuleDepth + 1, bottom_up));
         CHECK(e.file == "t.rules");
         CHECK_THAT(e.reason, StartsWith("the rules under 'is_cup' nest more than 100 deep"));
         CHECK_THAT(e.reason, Contains("kMaxRuleDepth"));
         CHECK(e.line == (bottom_up ? kMaxRuleDepth + 1 : 1));  // the line of the is_cup rule
     }
     // Far too deep is refused just as well, without deep recursion.
-    CHECK_THAT(refusal(chain(9000)).reason, Contains("nest more than 100 deep"));
+    CHECK_THAT(theory_refusal(chain(9000)).reason, Contains("nest more than 100 deep"));
 }
 
 TEST_CASE("a theory at the rule limit is checked and proved quickly") {
@@ -156,7 +157,7 @@ TEST_CASE("a theory at the rule limit is checked and proved quickly") {
                 text += name(level + 1, k) + ", " + name(level + 1, (k + 1) % width) + ", " +
                         name(level + 1, (k + 2) % width) + ".\n";
         }
-    const auto t = theory(text);
+    const auto t = parse_theory(text);
     REQUIRE(t.rules().size() == kMaxRules);
     const Facts f = example1();
     Prover prover(t, f);
@@ -169,8 +170,8 @@ TEST_CASE("a theory at the rule limit is checked and proved quickly") {
 TEST_CASE("too many rules are refused at the first rule past the limit") {
     RuleLimits limits;
     limits.max_rules = 3;
-    CHECK_NOTHROW(theory("is_cup :- a.\na :- is_light.\na :- has_handle.\n", limits));
-    const auto e = refusal("is_cup :- a.\na :- is_light.\n\na :- has_handle.\na :- open_vessel.\n", limits);
+    CHECK_NOTHROW(parse_theory("is_cup :- a.\na :- is_light.\na :- has_handle.\n", limits));
+    const auto e = theory_refusal("is_cup :- a.\na :- is_light.\n\na :- has_handle.\na :- open_vessel.\n", limits);
     CHECK(e.line == 5);
     CHECK(e.reason == "more than 3 rules, the limit of a rule file (kMaxRules)");
     CHECK(std::string(e.what()) == "t.rules:5: more than 3 rules, the limit of a rule file (kMaxRules)");
@@ -180,7 +181,7 @@ TEST_CASE("a rule file larger than the limit is refused as a whole, naming the f
     RuleLimits limits;
     limits.max_file_bytes = 20;
     const std::string text = "is_cup :- is_light.\n% a comment\n";
-    const auto e = refusal(text, limits);
+    const auto e = theory_refusal(text, limits);
     CHECK(e.line == 0);
     CHECK(std::string(e.what()) == "t.rules: the rule file is 32 bytes, more than the limit of 20 (kMaxRuleFileBytes)");
 }
@@ -190,7 +191,7 @@ TEST_CASE("a proof longer than kMaxProofLines is refused before anything of it i
     for (int i = 1; i < 1500; ++i) text += ", " + p(i);
     text += ".\n";
     for (int i = 0; i < 1500; ++i) text += p(i) + " :- is_light.\n";
-    const auto t = theory(text);
+    const auto t = parse_theory(text);
     std::ostringstream out;
     try {
         run_ebl(t, figure1_examples(), out);

@@ -2,16 +2,17 @@
 #include <catch2/catch.hpp>
 
 #include "cup/features.hpp"
+#include "cup_test_support.hpp"
 #include "cup/horn.hpp"
 
 using namespace ebnn::cup;
 
 namespace {
-std::vector<std::string> features() { return {feature_names().begin(), feature_names().end()}; }
+using ebnn::cup::test::feature_list;
 
 RuleFileError refusal(const std::string& text) {
     try {
-        HornTheory::parse(text, "bad.rules", features());
+        HornTheory::parse(text, "bad.rules", feature_list());
     } catch (const RuleFileError& e) {
         return e;
     }
@@ -21,7 +22,7 @@ RuleFileError refusal(const std::string& text) {
 }  // namespace
 
 TEST_CASE("the shipped rule file holds the four rules of Section 2.2") {
-    const auto t = HornTheory::load(EBNN_CUP_SOURCE_DIR "/cup.rules", features());
+    const auto t = HornTheory::load(EBNN_CUP_SOURCE_DIR "/cup.rules", feature_list());
     REQUIRE(t.rules().size() == 4);
     CHECK(to_string(t.rules()[0]) == "is_liftable :- is_light, has_handle.");
     CHECK(to_string(t.rules()[1]) == "is_liftable :- made_of_Styrofoam, upward_concave.");
@@ -32,7 +33,7 @@ TEST_CASE("the shipped rule file holds the four rules of Section 2.2") {
 
 TEST_CASE("comments, blank lines and clauses over several lines are accepted") {
     const auto t = HornTheory::parse("% a comment\n\nx :- is_light, % trailing\n     has_handle.\ny :- x.\n",
-                                     "ok.rules", features());
+                                     "ok.rules", feature_list());
     REQUIRE(t.rules().size() == 2);
     CHECK(t.rules()[0].line == 3);
     CHECK(t.rules()[0].body == std::vector<std::string>{"is_light", "has_handle"});
@@ -84,15 +85,15 @@ TEST_CASE("a feature cannot be a rule head") {
 }
 
 TEST_CASE("a missing rule file is refused with its name") {
-    CHECK_THROWS_WITH(HornTheory::load("/nonexistent/cup.rules", features()),
+    CHECK_THROWS_WITH(HornTheory::load("/nonexistent/cup.rules", feature_list()),
                       Catch::Matchers::Contains("/nonexistent/cup.rules"));
 }
 
 TEST_CASE("load reads regular files only, refusing one past the size limit before reading it") {
     RuleLimits limits;
     limits.max_file_bytes = 100;  // cup.rules is larger
-    CHECK_THROWS_WITH(HornTheory::load(EBNN_CUP_SOURCE_DIR "/cup.rules", features(), limits),
+    CHECK_THROWS_WITH(HornTheory::load(EBNN_CUP_SOURCE_DIR "/cup.rules", feature_list(), limits),
                       Catch::Matchers::Contains("cup.rules: too large") && Catch::Matchers::Contains("100 bytes"));
-    CHECK_THROWS_WITH(HornTheory::load(EBNN_CUP_SOURCE_DIR, features()),
+    CHECK_THROWS_WITH(HornTheory::load(EBNN_CUP_SOURCE_DIR, feature_list()),
                       Catch::Matchers::Contains("not a regular file (a directory)"));
 }

@@ -16,11 +16,11 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-std::vector<std::string> features() { return {feature_names().begin(), feature_names().end()}; }
+using ebnn::cup::test::feature_list;
 
 TheoryConcepts concepts_of(const std::string& file) {
     const auto path = std::filesystem::path(EBNN_CUP_SOURCE_DIR) / file;
-    return rule_concepts(std::make_shared<const HornTheory>(HornTheory::load(path, features())), file);
+    return rule_concepts(std::make_shared<const HornTheory>(HornTheory::load(path, feature_list())), file);
 }
 
 CupObject styrofoam_cup() { return {false, false, true, true, Color::green, true, true, false}; }
@@ -50,7 +50,7 @@ TEST_CASE("rule concepts are what the rule file proves, defects included") {
 TEST_CASE("a rule file whose head holds for no object cannot train a network") {
     const auto theory = std::make_shared<const HornTheory>(HornTheory::parse(
         "is_liftable :- color_red, color_blue.\nholds_liquid :- open_vessel.\nis_cup :- is_liftable, holds_liquid.\n",
-        "never.rules", features()));
+        "never.rules", feature_list()));
     try {
         rule_concepts(theory, "scenario x: never.rules");
         FAIL("accepted");

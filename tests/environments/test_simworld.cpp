@@ -12,6 +12,7 @@
 #include "ebnn/error.hpp"
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
+#include "environment_test_support.hpp"
 #include "simworld/policies.hpp"
 
 using nlohmann::json;
@@ -19,15 +20,12 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 constexpr double diag = 10.0 * std::numbers::sqrt2;  // default distance scale
 
-ebnn::PluginRegistry& registry() {
-    static ebnn::PluginRegistry r;
-    return r;
-}
+using ebnn::test::registry;
 
-std::shared_ptr<ebnn::Environment> make(json params = json::object()) {
+std::shared_ptr<ebnn::Environment> make_simworld(json params = json::object()) {
     return registry().create_environment("simworld", params);
 }
 
@@ -47,16 +45,16 @@ void check_pose(const ebnn::Info& info, double x, double y, double h) {
 }  // namespace
 
 TEST_CASE("simworld: dimensions and actions") {
-    auto env = make();
+    auto env = make_simworld();
     CHECK(env->observation_dim() == 4);
     CHECK(env->action_count() == 5);
-    auto env3 = make({{"turn_angles_deg", {-45, 0, 45}}});
+    auto env3 = make_simworld({{"turn_angles_deg", {-45, 0, 45}}});
     CHECK(env3->action_count() == 3);
 }
 
 TEST_CASE("simworld: observation of hand-checked poses") {
     SECTION("at (2,2) facing +x: goal (8,8) and obstacle (5,5) both at +45 deg") {
-        auto env = make(at_pose(2, 2, 0));
+        auto env = make_simworld(at_pose(2, 2, 0));
         const ebnn::Vector o = env->reset(1);
         CHECK(o[0] == Approx(6 * std::sqrt(2.0) / diag));  // 0.6
         CHECK(o[0] == Approx(0.6));
@@ -66,13 +64,13 @@ TEST_CASE("simworld: observation of hand-checked poses") {
         check_pose(env->reset_info(), 2, 2, 0);
     }
     SECTION("at (2,2) facing +y: both at -45 deg") {
-        auto env = make(at_pose(2, 2, 90));
+        auto env = make_simworld(at_pose(2, 2, 90));
         const ebnn::Vector o = env->reset(1);
         CHECK(o[1] == Approx(-0.25));
         CHECK(o[3] == Approx(-0.25));
     }
     SECTION("at (8,2) facing -x: goal at -90 deg, obstacle at -45 deg") {
-        auto env = make(at_pose(8, 2, 180));
+        auto env = make_simworld(at_pose(8, 2, 180));
         const ebnn::Vector o = env->reset(1);
         CHECK(o[0] == Approx(6.0 / diag));
         CHECK(o[1] == Approx(-0.5));
@@ -80,14 +78,14 @@ TEST_CASE("simworld: observation of hand-checked poses") {
         CHECK(o[3] == Approx(-0.25));
     }
     SECTION("a numeric distance scale") {
-        auto env = make(at_pose(2, 2, 0, {{"distance_scale", 6.0}}));
+        auto env = make_simworld(at_pose(2, 2, 0, {{"distance_scale", 6.0}}));
         const ebnn::Vector o = env->reset(1);
         CHECK(o[0] == Approx(std::sqrt(2.0)));  // 6 sqrt2 / 6
     }
 }
 
 TEST_CASE("simworld: kinematics of one step: turn, then move") {
-    auto env = make(at_pose(2, 2, 0));
+    auto env = make_simworld(at_pose(2, 2, 0));
     env->reset(0);
     auto r = env->step(2);  // straight
     check_pose(r.info, 2.5, 2, 0);
@@ -106,7 +104,7 @@ TEST_CASE("simworld: kinematics of one step: turn, then move") {
 }
 
 TEST_CASE("simworld: reaching the goal terminates with +100") {
-    auto env = make(at_pose(8, 5.5, 90));  // goal (8,8) r=1: its edge is 1.5 ahead
+    auto env = make_simworld(at_pose(8, 5.5, 90));  // goal (8,8) r=1: its edge is 1.5 ahead
     env->reset(0);
     CHECK_FALSE(env->step(2).terminated);
     CHECK_FALSE(env->step(2).terminated);
@@ -126,7 +124,7 @@ TEST_CASE("simworld: a step through the obstacle collides even if it ends beyond
     const json p = at_pose(3.9, 2, 0, {{"obstacle", {{"center", {5, 2}}, {"radius", 0.1}}},
                                        {"robot_radius", 0.1},
                                        {"step_length", 2.0}});
-    auto env = make(p);
+    auto env = make_simworld(p);
     env->reset(0);
     const auto r = env->step(2);
     CHECK(r.terminated);
@@ -134,7 +132,7 @@ TEST_CASE("simworld: a step through the obstacle collides even if it ends beyond
     CHECK(r.info["event"] == "collision");
     check_pose(r.info, 4.8, 2, 0);  // stopped at first contact: 5 - 0.1 - 0.1
     SECTION("and a step that passes beside it does not") {
-        auto env2 = make(at_pose(3.9, 2.25, 0, p));
+        auto env2 = make_simworld(at_pose(3.9, 2.25, 0, p));
         env2->reset(0);
         const auto r2 = env2->step(2);
         CHECK_FALSE(r2.terminated);
@@ -143,7 +141,7 @@ TEST_CASE("simworld: a step through the obstacle collides even if it ends beyond
 }
 
 TEST_CASE("simworld: touching a wall with the body is a collision") {
-    auto env = make(at_pose(1, 5, 180));  // robot r=0.25, step 0.5, facing the x=0 wall
+    auto env = make_simworld(at_pose(1, 5, 180));  // robot r=0.25, step 0.5, facing the x=0 wall
     env->reset(0);
     CHECK_FALSE(env->step(2).terminated);  // centre at x=0.5: body clear
     const auto r = env->step(2);
@@ -154,7 +152,7 @@ TEST_CASE("simworld: touching a wall with the body is a collision") {
 }
 
 TEST_CASE("simworld: the step cap truncates, it does not terminate") {
-    auto env = make(at_pose(2, 2, 0, {{"max_steps", 4}}));
+    auto env = make_simworld(at_pose(2, 2, 0, {{"max_steps", 4}}));
     env->reset(0);
     for (int t = 1; t <= 3; ++t) {
         const auto r = env->step(t % 2 ? 4 : 0);  // zig-zag, away from everything
@@ -173,7 +171,7 @@ TEST_CASE("simworld: the step cap truncates, it does not terminate") {
 }
 
 TEST_CASE("simworld: bad actions are refused") {
-    auto env = make();
+    auto env = make_simworld();
     env->reset(3);
     CHECK_THROWS_AS(env->step(5), ebnn::DimensionError);
     CHECK_THROWS_AS(env->step(-1), ebnn::DimensionError);
@@ -181,7 +179,7 @@ TEST_CASE("simworld: bad actions are refused") {
 
 TEST_CASE("simworld: deterministic under a seed") {
     auto run = [](std::uint64_t seed) {
-        auto env = make();
+        auto env = make_simworld();
         std::vector<double> trace;
         auto push = [&](const ebnn::Vector& o) { trace.insert(trace.end(), o.data(), o.data() + o.size()); };
         push(env->reset(seed));
@@ -199,7 +197,7 @@ TEST_CASE("simworld: deterministic under a seed") {
     CHECK(run(42) != run(43));
 
     SECTION("start poses lie in the start region, free of collisions, and vary") {
-        auto env = make();
+        auto env = make_simworld();
         double min_x = 1e9, max_x = -1e9, min_h = 1e9, max_h = -1e9;
         for (std::uint64_t s = 0; s < 300; ++s) {
             env->reset(s);
@@ -219,7 +217,7 @@ TEST_CASE("simworld: deterministic under a seed") {
 }
 
 TEST_CASE("simworld: bad parameters are refused with ConfigError naming the JSON path") {
-    auto refused = [](const json& p, const std::string& path) { ebnn::test::check_refused(make, p, path); };
+    auto refused = [](const json& p, const std::string& path) { ebnn::test::check_refused(make_simworld, p, path); };
     refused({{"step_length", -1.0}}, "/step_length");
     refused({{"max_steps", 0}}, "/max_steps");
     refused({{"max_steps", 4294967297LL}}, "/max_steps");  // 2^32 + 1 would wrap to 1 as an int
@@ -235,7 +233,7 @@ TEST_CASE("simworld: bad parameters are refused with ConfigError naming the JSON
 }
 
 TEST_CASE("simworld: defaults make a random policy fail and a decent policy succeed quickly") {
-    auto env = make();
+    auto env = make_simworld();
     const std::vector<double> turns{-pi / 3, -pi / 6, 0, pi / 6, pi / 3};
     const int episodes = 300;
     int random_goals = 0, heading_goals = 0;

@@ -10,16 +10,14 @@
 #include <cmath>
 
 #include "ebnn/registry.hpp"
+#include "environment_test_support.hpp"
 #include "ebnn/transition_derivatives.hpp"
 
 using nlohmann::json;
 
 namespace {
 
-ebnn::PluginRegistry& registry() {
-    static ebnn::PluginRegistry r;
-    return r;
-}
+using ebnn::test::registry;
 
 struct Probe {
     ebnn::Vector observation, next;

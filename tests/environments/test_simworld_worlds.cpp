@@ -14,6 +14,7 @@
 #include "ebnn/json_schema.hpp"
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
+#include "environment_test_support.hpp"
 #include "simworld/policies.hpp"
 
 using nlohmann::json;
@@ -28,10 +29,7 @@ const std::vector<std::string> kTransferWorlds = {"moved-goal", "new-obstacle", 
 // The worlds Figs. 13 and 15 are repeated in (examples/paper/worlds.md).
 const std::vector<std::string> kFig15Worlds = {"moved-goal-new-obstacle", "top-goal-side-obstacle"};
 
-ebnn::PluginRegistry& registry() {
-    static ebnn::PluginRegistry r;
-    return r;
-}
+using ebnn::test::registry;
 
 struct Outcome {
     int goals = 0;

@@ -13,6 +13,7 @@
 #include "ebnn/error.hpp"
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
+#include "environment_test_support.hpp"
 #include "xavier/policies.hpp"
 
 using nlohmann::json;
@@ -20,15 +21,12 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-constexpr double pi = std::numbers::pi;
+using std::numbers::pi;
 constexpr int kCamera = ebnn::xavier::kSonars + ebnn::xavier::kLaserValues;
 
-ebnn::PluginRegistry& registry() {
-    static ebnn::PluginRegistry r;
-    return r;
-}
+using ebnn::test::registry;
 
-std::shared_ptr<ebnn::Environment> make(const json& params = json::object()) {
+std::shared_ptr<ebnn::Environment> make_xavier(const json& params = json::object()) {
     return registry().create_environment("xavier", params);
 }
 
@@ -50,7 +48,7 @@ double camera_bearing(const ebnn::Vector& o) { return ebnn::xavier::decode_beari
 }  // namespace
 
 TEST_CASE("xavier: 46 values, 7 actions, every value in [0, 1]") {
-    auto env = make();
+    auto env = make_xavier();
     REQUIRE(env->observation_dim() == 46);
     REQUIRE(env->action_count() == 7);
     int lost = 0;
@@ -80,7 +78,7 @@ TEST_CASE("xavier: 46 values, 7 actions, every value in [0, 1]") {
 }
 
 TEST_CASE("xavier: hand-checked percept with the noise off") {
-    auto env = make(quiet());
+    auto env = make_xavier(quiet());
     const ebnn::Vector o = env->reset(3);
     const auto pose = env->reset_info()["pose"];
     CHECK(pose[0] == 2.0);
@@ -104,7 +102,7 @@ TEST_CASE("xavier: hand-checked percept with the noise off") {
 }
 
 TEST_CASE("xavier: an action turns and drives for its duration") {
-    auto env = make(quiet());
+    auto env = make_xavier(quiet());
     env->reset(0);
     auto r = env->step(3);  // straight at 0.15 m/s for 3 s
     CHECK(r.info["pose"][0].get<double>() == Approx(2.45));
@@ -126,7 +124,7 @@ TEST_CASE("xavier: an action turns and drives for its duration") {
 }
 
 TEST_CASE("xavier: losing the marker from view ends the episode with -100") {
-    auto env = make(quiet());
+    auto env = make_xavier(quiet());
     env->reset(0);
     auto r = env->step(6);  // +45 deg: the marker at about -45 deg, still in the 120 deg field
     REQUIRE_FALSE(r.terminated);
@@ -140,7 +138,7 @@ TEST_CASE("xavier: losing the marker from view ends the episode with -100") {
 }
 
 TEST_CASE("xavier: halting in front of the marker ends the episode with +100") {
-    auto env = make(quiet());
+    auto env = make_xavier(quiet());
     ebnn::Vector o = env->reset(0);
     const auto params = ebnn::xavier::Params::from_json(registry().resolve_params("xavier", quiet()));
     ebnn::StepResult r;
@@ -159,7 +157,7 @@ TEST_CASE("xavier: halting in front of the marker ends the episode with +100") {
 }
 
 TEST_CASE("xavier: the step cap truncates") {
-    auto env = make(quiet({{"max_steps", 2}}));
+    auto env = make_xavier(quiet({{"max_steps", 2}}));
     env->reset(0);
     CHECK_FALSE(env->step(3).truncated);
     const auto r = env->step(3);
@@ -170,7 +168,7 @@ TEST_CASE("xavier: the step cap truncates") {
 
 TEST_CASE("xavier: the avoidance routine overrides the command and never lets the body hit an obstacle") {
     const json box = {{"obstacles", {{"boxes", {{{"min", {3.0, 2.6}}, {"max", {3.6, 3.4}}}}}}}};
-    auto env = make(quiet(box));
+    auto env = make_xavier(quiet(box));
     env->reset(0);
     bool avoided = false;
     for (int t = 0; t < 12; ++t) {
@@ -183,7 +181,7 @@ TEST_CASE("xavier: the avoidance routine overrides the command and never lets th
     }
     CHECK(avoided);
     // The sonar sees the box: straight ahead at 1 m minus the body radius.
-    auto env2 = make(quiet(box));
+    auto env2 = make_xavier(quiet(box));
     const ebnn::Vector o = env2->reset(0);
     CHECK(o[0] == Approx(sonar_reading(1.0 - 0.25)));
     // Laser sector 5 (0..6 deg left of centre): rays at 1, 3, 5 deg hit the box face x = 3.
@@ -194,7 +192,7 @@ TEST_CASE("xavier: the avoidance routine overrides the command and never lets th
 
 TEST_CASE("xavier: noise and delays are seeded by reset(seed)") {
     auto run = [](const json& params, std::uint64_t seed) {
-        auto env = make(params);
+        auto env = make_xavier(params);
         std::vector<double> trace;
         auto push = [&](const ebnn::Vector& o) { trace.insert(trace.end(), o.data(), o.data() + o.size()); };
         push(env->reset(seed));
@@ -217,7 +215,7 @@ TEST_CASE("xavier: noise and delays are seeded by reset(seed)") {
 }
 
 TEST_CASE("xavier: a randomized marker moves between episodes and stays in its region") {
-    auto env = make({{"marker", {{"randomize", true}}}});
+    auto env = make_xavier({{"marker", {{"randomize", true}}}});
     double min_y = 1e9, max_y = -1e9;
     for (std::uint64_t s = 0; s < 50; ++s) {
         env->reset(s);
@@ -230,7 +228,7 @@ TEST_CASE("xavier: a randomized marker moves between episodes and stays in its r
 }
 
 TEST_CASE("xavier: bad parameters are refused with ConfigError naming the JSON path") {
-    auto refused = [](const json& p, const std::string& path) { ebnn::test::check_refused(make, p, path); };
+    auto refused = [](const json& p, const std::string& path) { ebnn::test::check_refused(make_xavier, p, path); };
     refused({{"actions", {{"speed_m_s", {0.1, 0.2}}}}}, "/actions");
     refused({{"marker", {{"position", {9.0, 3.0}}}}}, "/marker/position");
     refused({{"obstacles", {{"boxes", {{{"min", {3.0, 3.0}}, {"max", {2.0, 4.0}}}}}}}}, "/obstacles/boxes/0");
@@ -245,7 +243,7 @@ TEST_CASE("xavier: bad parameters are refused with ConfigError naming the JSON p
 
 TEST_CASE("xavier: defaults make a random policy fail and camera servoing succeed in a few actions") {
     auto measure = [](const json& params, bool servo) {
-        auto env = make(params);
+        auto env = make_xavier(params);
         const auto p = ebnn::xavier::Params::from_json(registry().resolve_params("xavier", params));
         int goals = 0, steps = 0;
         for (std::uint64_t s = 0; s < 100; ++s) {

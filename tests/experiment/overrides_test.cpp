@@ -15,7 +15,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-json toy_config() {
+json override_config() {
     return {{"environment", {{"plugin", "toy-env"}}},
             {"domain_theory", {{"plugin", "toy-linear"}, {"examples_per_action", 20}, {"test_examples_per_action", 20}}},
             {"q_function", {{"plugin", "toy-linear"}}},
@@ -24,7 +24,7 @@ json toy_config() {
             {"variants", {{{"name", "ebnn"}}, {{"name", "induction"}, {"arbitration", {{"policy", "induction"}}}}}}};
 }
 
-json with(const experiment::ConfigOverrides& o, json document = toy_config()) {
+json with(const experiment::ConfigOverrides& o, json document = override_config()) {
     return experiment::apply_overrides(std::move(document), o);
 }
 
@@ -75,7 +75,7 @@ TEST_CASE("ebnn run --set errors name the option and the path") {
 
 TEST_CASE("a value --set gives is validated by the schema like the file, and the error names --set and the path") {
     test::TempDir dir;
-    const auto file = test::write_json(dir / "exp.json", toy_config());
+    const auto file = test::write_json(dir / "exp.json", override_config());
     PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
     try {
         experiment::load_experiment(file, registry, sets({"learner.episodes=0"}));
@@ -95,7 +95,7 @@ TEST_CASE("a value --set gives is validated by the schema like the file, and the
 }
 
 TEST_CASE("ebnn run --episodes sets the base and every variant that sets its own, and --seeds replaces the seeds") {
-    json config = toy_config();
+    json config = override_config();
     config["variants"][1]["learner"] = {{"episodes", 9}};
     experiment::ConfigOverrides o;
     o.episodes = 2;
@@ -122,7 +122,7 @@ TEST_CASE("ebnn run --sweep makes one variant per value with a derived name, two
     CHECK(grid["variants"][0]["name"] == "ebnn learner.max_steps=4 q_function.params={\"a\":1,\"b\":2}");
     CHECK(grid["variants"][1]["q_function"]["params"] == json::object());
 
-    json single = toy_config();
+    json single = override_config();
     single.erase("variants");
     single["name"] = "exp";
     const json from_base = with(sweeps({"learner.episodes=1,2"}), single);
@@ -132,7 +132,7 @@ TEST_CASE("ebnn run --sweep makes one variant per value with a derived name, two
 
 TEST_CASE("a swept config runs every variant with its value, bad sweeps are refused naming --sweep") {
     test::TempDir dir;
-    const auto file = test::write_json(dir / "exp.json", toy_config());
+    const auto file = test::write_json(dir / "exp.json", override_config());
     PluginRegistry registry({EBNN_TEST_PLUGIN_DIR});
     const auto plan = experiment::load_experiment(file, registry, sweeps({"learner.episodes=1,3"}));
     REQUIRE(plan.variants.size() == 4);

@@ -43,7 +43,7 @@ Outcome ebl(const ScratchDir& dir, const std::string& rules) {
 }
 
 // A refusal: exit 2, the error line naming the file, nothing written.
-void check_refused(const ScratchDir& dir, const Outcome& outcome, const std::string& located,
+void check_cup_refused(const ScratchDir& dir, const Outcome& outcome, const std::string& located,
                    const std::string& reason, const std::map<std::string, std::string>& before) {
     INFO(outcome.err.substr(0, 500));
     CHECK_FALSE(outcome.timed_out);
@@ -105,7 +105,7 @@ TEST_CASE("cup: rule files past a limit are refused at once, naming the file (an
         ScratchDir dir("cup-limits");
         write_file(dir / "big.rules", c.text);
         const auto before = snapshot(dir.path);
-        check_refused(dir, ebl(dir, "big.rules"), c.located, c.reason, before);
+        check_cup_refused(dir, ebl(dir, "big.rules"), c.located, c.reason, before);
     }
 }
 
@@ -123,8 +123,8 @@ TEST_CASE("cup: a proof longer than kMaxProofLines is refused, and `all` writes 
     write_file(dir / "cup.json", config.dump(2));
     const auto before = snapshot(dir.path);
     const std::string reason = "the proof of 'is_cup' for example 1 is 6001 lines long, more than the limit of 2000";
-    check_refused(dir, ebl(dir, "wide.rules"), "wide.rules:1: ", reason, before);
-    check_refused(dir, run(cup_program(), {"all", "--config", "cup.json"}, dir.path, kSeconds),
+    check_cup_refused(dir, ebl(dir, "wide.rules"), "wide.rules:1: ", reason, before);
+    check_cup_refused(dir, run(cup_program(), {"all", "--config", "cup.json"}, dir.path, kSeconds),
                   "wide.rules:1: ", reason, before);
 }
 
@@ -133,9 +133,9 @@ TEST_CASE("cup: a rule file that is a directory, a FIFO or /dev/zero is refused"
     std::filesystem::create_directory(dir / "rules.d");
     REQUIRE(::mkfifo((dir / "fifo.rules").c_str(), 0644) == 0);
     const auto before = snapshot(dir.path);
-    check_refused(dir, ebl(dir, "rules.d"), "rules.d: ", "not a regular file (a directory)", before);
-    check_refused(dir, ebl(dir, "fifo.rules"), "fifo.rules: ", "not a regular file (a FIFO)", before);
-    check_refused(dir, ebl(dir, "/dev/zero"), "/dev/zero: ", "not a regular file (a character device)", before);
+    check_cup_refused(dir, ebl(dir, "rules.d"), "rules.d: ", "not a regular file (a directory)", before);
+    check_cup_refused(dir, ebl(dir, "fifo.rules"), "fifo.rules: ", "not a regular file (a FIFO)", before);
+    check_cup_refused(dir, ebl(dir, "/dev/zero"), "/dev/zero: ", "not a regular file (a character device)", before);
 }
 
 TEST_CASE("cup: a count too large for the config is refused with its JSON path, not run for days") {
@@ -146,7 +146,7 @@ TEST_CASE("cup: a count too large for the config is refused with its JSON path, 
     config["ebl"]["rules"] = (source_dir() / "examples/cup/cup.rules").string();
     write_file(dir / "cup.json", config.dump(2));
     const auto before = snapshot(dir.path);
-    check_refused(dir, run(cup_program(), {"ebl", "--config", "cup.json"}, dir.path, kSeconds), "cup.json: ",
+    check_cup_refused(dir, run(cup_program(), {"ebl", "--config", "cup.json"}, dir.path, kSeconds), "cup.json: ",
                   "at /ebl/check_objects", before);
 }
 
@@ -166,6 +166,6 @@ TEST_CASE("cup: a bad command line and an unwritable results folder exit 2 with 
     write_file(dir / "cup.json", config.dump(2));
     write_file(dir / "results", "a file, not a folder\n");
     const auto before = snapshot(dir.path);
-    check_refused(dir, run(cup_program(), {"all", "--config", "cup.json", "--output", "results"}, dir.path, kSeconds),
+    check_cup_refused(dir, run(cup_program(), {"all", "--config", "cup.json", "--output", "results"}, dir.path, kSeconds),
                   "", "results", before);
 }

@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 namespace {
 
 /// One EBNN variant of the harness's small experiment.
-json small_config() {
+json small_train_config() {
     auto config = small_experiment();
     config["variants"] = {{{"name", "EBNN"}}};
     return config;
@@ -34,11 +34,11 @@ json small_config() {
 struct SavedTheory {
     ScratchDir dir;
     explicit SavedTheory(const std::string& name) : dir(name) {
-        write_file(dir / "train.json", small_config().dump(2));
+        write_file(dir / "train.json", small_train_config().dump(2));
         const auto trained = run(ebnn_program(), {"train-domain-theory", "train.json", "--out", "dt"}, dir.path);
         INFO(trained.err);
         REQUIRE(trained.exit_code == 0);
-        auto config = small_config();
+        auto config = small_train_config();
         config["domain_theory"] = {{"path", "dt"}};
         write_file(dir / "exp.json", config.dump(2));
     }
@@ -141,7 +141,7 @@ TEST_CASE("manifest fields of the wrong type are errors naming the manifest and 
 TEST_CASE("temporary files a killed cache write left are deleted by the next run, the cache records versions",
           "[hostile][model-files]") {
     ScratchDir dir("cache-leftovers");
-    auto config = small_config();
+    auto config = small_train_config();
     config["domain_theory"]["cache_dir"] = "cache";
     write_file(dir / "exp.json", config.dump(2));
     const std::vector<std::string> args{"run", "exp.json", "--quiet", "--out", "out"};

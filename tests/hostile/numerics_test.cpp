@@ -22,7 +22,7 @@ void write_nan_q_config(const ScratchDir& dir) {
     write_file(dir / "exp.json", config.dump(2));
 }
 
-Outcome run_config(const ScratchDir& dir) {
+Outcome run_numerics_config(const ScratchDir& dir) {
     return run(ebnn_program(),
                {"--plugin-path", test_plugin_dir().string(), "run", "exp.json", "--quiet", "--out",
                 (dir / "out").string()},
@@ -34,7 +34,7 @@ Outcome run_config(const ScratchDir& dir) {
 TEST_CASE("a Q plugin predicting NaN is a numerical error naming the plugin and the action, not SIGFPE") {
     ScratchDir dir("nan-q");
     write_nan_q_config(dir);
-    const auto outcome = run_config(dir);
+    const auto outcome = run_numerics_config(dir);
     INFO(outcome.err);
     CHECK(outcome.exit_code == 2);
     CHECK_THAT(outcome.err, StartsWith("ebnn: error: "));

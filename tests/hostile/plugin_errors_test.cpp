@@ -13,7 +13,7 @@ using Catch::Matchers::StartsWith;
 namespace {
 
 // `global` goes before the subcommand (e.g. --plugin-path DIR).
-Outcome run_config(const ScratchDir& dir, const nlohmann::json& config, std::vector<std::string> global = {}) {
+Outcome run_plugin_config(const ScratchDir& dir, const nlohmann::json& config, std::vector<std::string> global = {}) {
     write_file(dir / "exp.json", config.dump(2));
     std::vector<std::string> args = global;
     for (std::string arg : {"run", "exp.json", "--quiet", "--out"}) args.push_back(arg);
@@ -27,7 +27,7 @@ TEST_CASE("an ebnn::ConfigError from an approximator plugin's factory is reporte
     ScratchDir dir("factory-error");
     auto config = small_experiment();
     config["q_function"]["params"]["input_scale"] = {1, 2};  // the world has 4 observations
-    const auto outcome = run_config(dir, config);
+    const auto outcome = run_plugin_config(dir, config);
     INFO(outcome.err);
     CHECK(outcome.exit_code == 2);
     CHECK_THAT(outcome.err, StartsWith("ebnn: error: "));
@@ -39,7 +39,7 @@ TEST_CASE("an ebnn::ConfigError from an environment plugin's factory is reported
     ScratchDir dir("env-factory-error");
     auto config = small_experiment();
     config["environment"]["params"]["start_region"] = {{"x", {4, 1}}};  // min > max
-    const auto outcome = run_config(dir, config);
+    const auto outcome = run_plugin_config(dir, config);
     INFO(outcome.err);
     CHECK(outcome.exit_code == 2);
     CHECK_THAT(outcome.err, StartsWith("ebnn: error: "));
@@ -50,7 +50,7 @@ TEST_CASE("an ebnn::Error thrown by a plugin object during a run is reported int
     ScratchDir dir("fit-error");
     auto config = small_experiment();
     config["q_function"] = {{"plugin", "throwing"}, {"params", {{"fit_throws", true}}}};
-    const auto outcome = run_config(dir, config, {"--plugin-path", test_plugin_dir().string()});
+    const auto outcome = run_plugin_config(dir, config, {"--plugin-path", test_plugin_dir().string()});
     INFO(outcome.err);
     CHECK(outcome.exit_code == 2);
     CHECK_THAT(outcome.err, StartsWith("ebnn: error: ") && Contains("throwing: loss became NaN in epoch 3"));
@@ -60,7 +60,7 @@ TEST_CASE("a factory that throws an int is reported, naming the plugin, not an a
     ScratchDir dir("factory-int");
     auto config = small_experiment();
     config["q_function"] = {{"plugin", "throwing"}, {"params", {{"factory_throws", "int"}}}};
-    const auto outcome = run_config(dir, config, {"--plugin-path", test_plugin_dir().string()});
+    const auto outcome = run_plugin_config(dir, config, {"--plugin-path", test_plugin_dir().string()});
     INFO(outcome.err);
     CHECK(outcome.exit_code == 2);
     CHECK_THAT(outcome.err, StartsWith("ebnn: error: exp.json: ") && Contains("plugin 'throwing'") &&

@@ -22,13 +22,6 @@ json valid_config() {
             {"seeds", {1}}};
 }
 
-// Load `config` from a file named exp.json; return the error message of type E.
-template <class E>
-std::string error_of(const json& config) {
-    test::TempDir dir;
-    return test::load_error_in<E>(dir.path(), config);
-}
-
 }  // namespace
 
 TEST_CASE("a valid config resolves with every default filled in") {
@@ -91,57 +84,57 @@ TEST_CASE("the plan holds typed learner, exploration, replay, arbitration and ev
 TEST_CASE("a value of the wrong type names the file and the JSON path") {
     json config = valid_config();
     config["learner"]["gamma"] = "high";
-    const auto message = error_of<ConfigError>(config);
+    const auto message = test::load_error<ConfigError>(config);
     CHECK_THAT(message, Catch::Contains("exp.json") && Catch::Contains("/learner/gamma"));
 }
 
 TEST_CASE("an unknown key is an error") {
     json config = valid_config();
     config["learner"]["gama"] = 0.9;
-    const auto message = error_of<ConfigError>(config);
+    const auto message = test::load_error<ConfigError>(config);
     CHECK_THAT(message, Catch::Contains("exp.json") && Catch::Contains("/learner") && Catch::Contains("gama"));
     json top = valid_config();
     top["episodes"] = 10;
-    CHECK_THAT(error_of<ConfigError>(top), Catch::Contains("exp.json") && Catch::Contains("episodes"));
+    CHECK_THAT(test::load_error<ConfigError>(top), Catch::Contains("exp.json") && Catch::Contains("episodes"));
 }
 
 TEST_CASE("errors inside a variant name the variant's JSON path") {
     json config = valid_config();
     config["variants"] = {{{"name", "a"}}, {{"name", "b"}, {"learner", {{"lambda", 2.0}}}}};
-    CHECK_THAT(error_of<ConfigError>(config), Catch::Contains("exp.json") && Catch::Contains("/variants/1/learner/lambda"));
+    CHECK_THAT(test::load_error<ConfigError>(config), Catch::Contains("exp.json") && Catch::Contains("/variants/1/learner/lambda"));
     config["variants"][1] = {{"name", "b"}, {"q_function", {{"params", {{"bais", 1.0}}}}}};
-    CHECK_THAT(error_of<ConfigError>(config),
+    CHECK_THAT(test::load_error<ConfigError>(config),
                Catch::Contains("exp.json: /variants/1/q_function/params") && Catch::Contains("bais"));
 }
 
 TEST_CASE("a plugin's params block is validated against the plugin's schema") {
     json config = valid_config();
     config["q_function"]["params"] = {{"bias", "zero"}};
-    CHECK_THAT(error_of<ConfigError>(config), Catch::Contains("exp.json: /q_function/params"));
+    CHECK_THAT(test::load_error<ConfigError>(config), Catch::Contains("exp.json: /q_function/params"));
     config = valid_config();
     config["domain_theory"]["params"] = {{"unknown", 1}};
-    CHECK_THAT(error_of<ConfigError>(config),
+    CHECK_THAT(test::load_error<ConfigError>(config),
                Catch::Contains("exp.json: /domain_theory/params") && Catch::Contains("unknown"));
 }
 
 TEST_CASE("an unknown plugin name is a PluginError naming the JSON path") {
     json config = valid_config();
     config["q_function"]["plugin"] = "no-such-plugin";
-    CHECK_THAT(error_of<PluginError>(config),
+    CHECK_THAT(test::load_error<PluginError>(config),
                Catch::Contains("exp.json: /q_function/plugin") && Catch::Contains("no-such-plugin"));
     config = valid_config();
     config["environment"]["plugin"] = "no-such-world";
-    CHECK_THAT(error_of<PluginError>(config), Catch::Contains("exp.json: /environment/plugin"));
+    CHECK_THAT(test::load_error<PluginError>(config), Catch::Contains("exp.json: /environment/plugin"));
 }
 
 TEST_CASE("a plugin of the wrong kind is refused") {
     json config = valid_config();
     config["q_function"]["plugin"] = "toy-env";
-    CHECK_THAT(error_of<PluginError>(config), Catch::Contains("exp.json: /q_function/plugin") &&
+    CHECK_THAT(test::load_error<PluginError>(config), Catch::Contains("exp.json: /q_function/plugin") &&
                                                   Catch::Contains("environment") && Catch::Contains("approximator"));
     config = valid_config();
     config["environment"]["plugin"] = "toy-linear";
-    CHECK_THAT(error_of<PluginError>(config), Catch::Contains("exp.json: /environment/plugin"));
+    CHECK_THAT(test::load_error<PluginError>(config), Catch::Contains("exp.json: /environment/plugin"));
 }
 
 TEST_CASE("a saved domain theory for other dimensions or another environment is refused") {
@@ -156,18 +149,18 @@ TEST_CASE("a saved domain theory for other dimensions or another environment is 
     test::write_json(dt / "manifest.json", manifest);
     json config = valid_config();
     config["domain_theory"]["path"] = dt.path().string();
-    CHECK_THAT(error_of<DimensionError>(config), Catch::Contains("exp.json: /domain_theory/path") &&
+    CHECK_THAT(test::load_error<DimensionError>(config), Catch::Contains("exp.json: /domain_theory/path") &&
                                                      Catch::Contains("size 4") && Catch::Contains("size 1"));
 
     manifest["observation_dim"] = 1;
     manifest["action_count"] = 2;
     manifest["models"] = {"a0", "a1"};
     test::write_json(dt / "manifest.json", manifest);
-    CHECK_THAT(error_of<ConfigError>(config),
+    CHECK_THAT(test::load_error<ConfigError>(config),
                Catch::Contains("exp.json: /domain_theory/path") && Catch::Contains("simworld"));
 
     config["domain_theory"]["path"] = (dt.path() / "nowhere").string();
-    CHECK_THAT(error_of<ConfigError>(config),
+    CHECK_THAT(test::load_error<ConfigError>(config),
                Catch::Contains("exp.json: /domain_theory/path") && Catch::Contains("manifest.json"));
 }
 
@@ -183,23 +176,23 @@ TEST_CASE("induction variants need no domain theory, so a bad one does not matte
 TEST_CASE("q_bounds with lo >= hi is refused at parse time, naming the block it came from") {
     json config = valid_config();
     config["variants"] = {{{"name", "a"}}, {{"name", "b"}, {"learner", {{"q_bounds", {100, -100}}}}}};
-    CHECK_THAT(error_of<ConfigError>(config),
+    CHECK_THAT(test::load_error<ConfigError>(config),
                Catch::Contains("exp.json: /variants/1/learner/q_bounds") && Catch::Contains("lo < hi"));
     // From the base, although variant b overrides another learner setting.
     config["learner"]["q_bounds"] = {1, 1};
     config["variants"][1]["learner"] = {{"gamma", 0.5}};
-    CHECK_THAT(error_of<ConfigError>(config), Catch::Contains("exp.json: /learner/q_bounds"));
+    CHECK_THAT(test::load_error<ConfigError>(config), Catch::Contains("exp.json: /learner/q_bounds"));
 }
 
 TEST_CASE("variant names that give one results file name are refused, naming both") {
     json config = valid_config();
     config["variants"] = {{{"name", "A b"}}, {{"name", "x"}}, {{"name", "a-B"}}};
-    const auto message = error_of<ConfigError>(config);
+    const auto message = test::load_error<ConfigError>(config);
     CHECK_THAT(message, Catch::Contains("exp.json: /variants/2/name") && Catch::Contains("'a-B'") &&
                             Catch::Contains("'A b'") && Catch::Contains("/variants/0/name") &&
                             Catch::Contains("runs/a-b-seed"));
     config["variants"] = {{{"name", "a"}}, {{"name", "a"}}};
-    CHECK_THAT(error_of<ConfigError>(config),
+    CHECK_THAT(test::load_error<ConfigError>(config),
                Catch::Contains("exp.json: /variants/1/name") && Catch::Contains("used twice"));
 }
 
@@ -208,7 +201,7 @@ TEST_CASE("counts beyond what the code holds are refused, not wrapped") {
         json config = valid_config();
         config[json::json_pointer(pointer)] = value;
         INFO(pointer << " = " << value.dump());
-        CHECK_THAT(error_of<ConfigError>(config), Catch::Contains("exp.json") && Catch::Contains(pointer));
+        CHECK_THAT(test::load_error<ConfigError>(config), Catch::Contains("exp.json") && Catch::Contains(pointer));
     };
     refused("/learner/episodes", 4294967297LL);  // int: 1
     refused("/learner/episodes", 1000000000000LL);

@@ -18,7 +18,7 @@ using namespace ebnn;
 
 namespace {
 
-constexpr double kPayoffScale = 2.0;
+constexpr double kOraclePayoffScale = 2.0;
 constexpr int kEpisodeLength = 4;
 
 std::vector<std::shared_ptr<const DifferentiableModel>> sine_models(double perturbation) {
@@ -51,7 +51,7 @@ public:
         const Vector out = truth_->model(action).predict(s_);
         StepResult r;
         r.terminated = ++steps_ == kEpisodeLength;
-        r.reward = r.terminated ? kPayoffScale * out[2] : 0.0;
+        r.reward = r.terminated ? kOraclePayoffScale * out[2] : 0.0;
         s_ = out.head(2);
         r.observation = s_;
         return r;
@@ -60,7 +60,7 @@ public:
         const Matrix J = truth_->model(action).jacobian_at(s_);
         TransitionDerivatives d;
         d.next_observation = J.topRows(2);
-        d.reward = steps_ + 1 == kEpisodeLength ? Vector(kPayoffScale * J.row(2).transpose()) : Vector::Zero(2);
+        d.reward = steps_ + 1 == kEpisodeLength ? Vector(kOraclePayoffScale * J.row(2).transpose()) : Vector::Zero(2);
         d.tangent = Matrix::Identity(2, 2);
         return d;
     }
@@ -84,7 +84,7 @@ private:
 };
 
 std::shared_ptr<const rl::ActionModels> models(double perturbation) {
-    return std::make_shared<rl::ActionModels>(sine_models(perturbation), 2, kPayoffScale);
+    return std::make_shared<rl::ActionModels>(sine_models(perturbation), 2, kOraclePayoffScale);
 }
 
 rl::QFunction nearest_q() {

@@ -60,4 +60,11 @@ std::string load_error_in(const std::filesystem::path& dir, const nlohmann::json
     return {};
 }
 
+/// The same, from a temporary folder of its own.
+template <class E>
+std::string load_error(const nlohmann::json& config) {
+    TempDir dir;
+    return load_error_in<E>(dir.path(), config);
+}
+
 }  // namespace ebnn::test

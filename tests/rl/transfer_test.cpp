@@ -51,25 +51,19 @@ experiment::ExperimentPlan load(const test::TempDir& dir, const json& config, Pl
     return experiment::load_experiment(test::write_json(dir / "exp.json", config), registry);
 }
 
-template <class E>
-std::string error_of(const json& config) {
-    test::TempDir dir;
-    return test::load_error_in<E>(dir.path(), config);
-}
-
 }  // namespace
 
 TEST_CASE("a saved domain theory of another world is refused without transfer, naming what differs") {
     const PaperWorldTheory dt;
     json config = config_in(kMovedGoal);
     config["domain_theory"]["path"] = dt.path.string();
-    const auto message = error_of<ConfigError>(config);
+    const auto message = test::load_error<ConfigError>(config);
     CHECK_THAT(message, Catch::Contains("exp.json: /domain_theory/path") &&
                             Catch::Contains("the domain theory was trained for other environment parameters:") &&
                             Catch::Contains("/goal/center/0: trained with 8.0, the experiment has 2.0") &&
                             Catch::Contains("\"transfer\": true"));
     config["domain_theory"]["transfer"] = false;
-    CHECK_THAT(error_of<ConfigError>(config), Catch::Contains("/goal/center/0"));
+    CHECK_THAT(test::load_error<ConfigError>(config), Catch::Contains("/goal/center/0"));
 }
 
 TEST_CASE("with transfer a saved domain theory of another world is used, and the run records both worlds") {
@@ -97,13 +91,13 @@ TEST_CASE("with transfer a saved domain theory of another world is used, and the
     CHECK_NOTHROW(load(dir, record, again));
     json other = record;
     other["variants"][0]["domain_theory"]["trained_in"]["goal"]["radius"] = 0.5;
-    CHECK_THAT(error_of<ConfigError>(other), Catch::Contains("/goal/radius"));
+    CHECK_THAT(test::load_error<ConfigError>(other), Catch::Contains("/goal/radius"));
 }
 
 TEST_CASE("trained_in trains the action models in another world, only with transfer") {
     json config = config_in(kMovedGoal);
     config["domain_theory"]["trained_in"] = json::object();
-    CHECK_THAT(error_of<ConfigError>(config), Catch::Contains("exp.json: /domain_theory/trained_in") &&
+    CHECK_THAT(test::load_error<ConfigError>(config), Catch::Contains("exp.json: /domain_theory/trained_in") &&
                                                   Catch::Contains("/goal/center/0") &&
                                                   Catch::Contains("\"transfer\": true"));
 
@@ -134,13 +128,13 @@ TEST_CASE("trained_in trains the action models in another world, only with trans
 TEST_CASE("transfer needs a world to transfer from, of the experiment's sizes") {
     json config = config_in(kMovedGoal);
     config["domain_theory"]["transfer"] = true;
-    CHECK_THAT(error_of<ConfigError>(config),
+    CHECK_THAT(test::load_error<ConfigError>(config),
                Catch::Contains("exp.json: /domain_theory/transfer") && Catch::Contains("nothing to transfer"));
     config["domain_theory"]["trained_in"] = {{"turn_angles_deg", {-30.0, 0.0, 30.0}}};
-    CHECK_THAT(error_of<DimensionError>(config),
+    CHECK_THAT(test::load_error<DimensionError>(config),
                Catch::Contains("exp.json: /domain_theory/trained_in") && Catch::Contains("3 actions"));
     config["domain_theory"]["trained_in"] = {{"no_such_key", 1}};
-    CHECK_THAT(error_of<ConfigError>(config), Catch::Contains("/domain_theory/trained_in"));
+    CHECK_THAT(test::load_error<ConfigError>(config), Catch::Contains("/domain_theory/trained_in"));
     // Induction variants have no domain theory, so their transfer settings are not looked at.
     config["arbitration"] = {{"policy", "induction"}};
     test::TempDir dir;

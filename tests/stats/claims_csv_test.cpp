@@ -19,16 +19,16 @@ using Kind = ClaimMeasure::Kind;
 namespace {
 
 // Training steps that differ by seed, so that the speed-up is not 1.
-RunResult run(const std::string& variant, std::uint64_t seed, std::vector<double> success) {
+RunResult seeded_run(const std::string& variant, std::uint64_t seed, std::vector<double> success) {
     return test::run(variant, seed, std::move(success), 10 + static_cast<int>(seed));
 }
 
 // Rows of every comparison: a difference and a reference row (mean
 // success), and a ratio (speed-up), with texts that need quoting.
 std::vector<ClaimRow> some_rows() {
-    const std::vector<RunResult> runs{run("v, \"quoted\"", 1, {0.1, 0.5, 0.9}), run("v, \"quoted\"", 2, {0.2, 0.9, 1}),
-                                      run("v, \"quoted\"", 3, {0.3, 0.6, 0.9}), run("b", 1, {0, 0.2, 0.4}),
-                                      run("b", 2, {0.1, 0.3, 0.9}),            run("b", 3, {0.0, 0.0, 0.3})};
+    const std::vector<RunResult> runs{seeded_run("v, \"quoted\"", 1, {0.1, 0.5, 0.9}), seeded_run("v, \"quoted\"", 2, {0.2, 0.9, 1}),
+                                      seeded_run("v, \"quoted\"", 3, {0.3, 0.6, 0.9}), seeded_run("b", 1, {0, 0.2, 0.4}),
+                                      seeded_run("b", 2, {0.1, 0.3, 0.9}),            seeded_run("b", 3, {0.0, 0.0, 0.3})};
     BootstrapSettings fast;
     fast.resamples = 500;
     Claim c;
@@ -51,7 +51,7 @@ std::vector<ClaimRow> some_rows() {
     return rows;
 }
 
-std::string refusal(const std::string& text) {
+std::string csv_refusal(const std::string& text) {
     try {
         parse_claims_csv(text, "rows.csv");
     } catch (const Error& e) {
@@ -134,30 +134,30 @@ TEST_CASE("claims csv: rows written and read back are the same rows") {
 }
 
 TEST_CASE("claims csv: what is not claims.csv is refused naming the file and the line") {
-    CHECK_THAT(refusal(""), Catch::Contains("rows.csv: empty"));
+    CHECK_THAT(csv_refusal(""), Catch::Contains("rows.csv: empty"));
     // The cup example's former 17 columns.
-    CHECK_THAT(refusal("id,figure,source,claim,variant,measure,baseline,value\n"),
+    CHECK_THAT(csv_refusal("id,figure,source,claim,variant,measure,baseline,value\n"),
                Catch::Contains("rows.csv: line 1: not the claims.csv header") &&
                    Catch::Contains("column 1 is 'id', expected 'claim_id'"));
     std::string short_header = header();
     short_header.erase(short_header.rfind(','));
-    CHECK_THAT(refusal(short_header + "\n"), Catch::Contains("column 29 is missing, expected 'verdict'"));
-    CHECK_THAT(refusal(header() + "a,b,c\n"), Catch::Contains("rows.csv: line 2: 3 fields, expected the header's 29"));
+    CHECK_THAT(csv_refusal(short_header + "\n"), Catch::Contains("column 29 is missing, expected 'verdict'"));
+    CHECK_THAT(csv_refusal(header() + "a,b,c\n"), Catch::Contains("rows.csv: line 2: 3 fields, expected the header's 29"));
     // Line numbers count the line breaks inside quoted fields.
     const std::string csv = claims_csv(some_rows());
-    CHECK_THAT(refusal(csv + "a,b\n"), Catch::Contains("rows.csv: line 8: 2 fields"));
+    CHECK_THAT(csv_refusal(csv + "a,b\n"), Catch::Contains("rows.csv: line 8: 2 fields"));
 
-    CHECK_THAT(refusal(with_field("variant_mean", "0.5x")),
+    CHECK_THAT(csv_refusal(with_field("variant_mean", "0.5x")),
                Catch::Contains("rows.csv: line 2: column 'variant_mean': '0.5x' is not a number"));
-    CHECK_THAT(refusal(with_field("estimate_ci95_lo", "")), Catch::Contains("column 'estimate_ci95_lo': '' is not a number"));
-    CHECK_THAT(refusal(with_field("pairs", "2.5")), Catch::Contains("column 'pairs': '2.5' is not a count"));
-    CHECK_THAT(refusal(with_field("variant_runs", "-1")), Catch::Contains("column 'variant_runs'"));
-    CHECK_THAT(refusal(with_field("verdict", "holds mostly")),
+    CHECK_THAT(csv_refusal(with_field("estimate_ci95_lo", "")), Catch::Contains("column 'estimate_ci95_lo': '' is not a number"));
+    CHECK_THAT(csv_refusal(with_field("pairs", "2.5")), Catch::Contains("column 'pairs': '2.5' is not a count"));
+    CHECK_THAT(csv_refusal(with_field("variant_runs", "-1")), Catch::Contains("column 'variant_runs'"));
+    CHECK_THAT(csv_refusal(with_field("verdict", "holds mostly")),
                Catch::Contains("line 2: column 'verdict': 'holds mostly' is not a verdict"));
-    CHECK_THAT(refusal(with_field("expect", "bigger")), Catch::Contains("column 'expect': 'bigger' is not an expectation"));
-    CHECK_THAT(refusal(with_field("comparison", "sum")), Catch::Contains("column 'comparison': 'sum' is not a comparison"));
-    CHECK_THAT(refusal(with_field("wilcoxon_method", "exactly")), Catch::Contains("is not a Wilcoxon method"));
-    CHECK_THAT(refusal(with_field("wilcoxon_method", "")), Catch::Contains("column 'wilcoxon_p'") &&
+    CHECK_THAT(csv_refusal(with_field("expect", "bigger")), Catch::Contains("column 'expect': 'bigger' is not an expectation"));
+    CHECK_THAT(csv_refusal(with_field("comparison", "sum")), Catch::Contains("column 'comparison': 'sum' is not a comparison"));
+    CHECK_THAT(csv_refusal(with_field("wilcoxon_method", "exactly")), Catch::Contains("is not a Wilcoxon method"));
+    CHECK_THAT(csv_refusal(with_field("wilcoxon_method", "")), Catch::Contains("column 'wilcoxon_p'") &&
                                                                Catch::Contains("both empty or both set"));
-    CHECK_THAT(refusal(header() + "x,\"unclosed\n"), Catch::Contains("rows.csv: line 2: a quoted field is not closed"));
+    CHECK_THAT(csv_refusal(header() + "x,\"unclosed\n"), Catch::Contains("rows.csv: line 2: a quoted field is not closed"));
 }

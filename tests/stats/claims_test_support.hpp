@@ -6,15 +6,15 @@
 
 #include "ebnn/experiment/results.hpp"
 
-namespace ebnn::experiment::test {
+namespace ebnn::test {
 
 /// A run with these test successes, `steps` training steps in every episode.
-inline RunResult run(const std::string& variant, std::uint64_t seed, std::vector<double> success, int steps = 10) {
-    RunResult r;
+inline experiment::RunResult run(const std::string& variant, std::uint64_t seed, std::vector<double> success, int steps = 10) {
+    experiment::RunResult r;
     r.variant = variant;
     r.seed = seed;
     for (std::size_t i = 0; i < success.size(); ++i) {
-        EpisodeRecord e;
+        experiment::EpisodeRecord e;
         e.episode = static_cast<int>(i + 1);
         e.steps = steps;
         e.test_success = success[i];
@@ -23,4 +23,4 @@ inline RunResult run(const std::string& variant, std::uint64_t seed, std::vector
     return r;
 }
 
-}  // namespace ebnn::experiment::test
+}  // namespace ebnn::test

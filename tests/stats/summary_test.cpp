@@ -26,7 +26,7 @@ VariantPlan variant(const std::string& name, Policy policy) {
 }
 
 // A run whose every episode has test success `success` and mean alpha `alpha`.
-RunResult run(const std::string& variant, std::uint64_t seed, double success, double alpha = 0.5) {
+RunResult summary_run(const std::string& variant, std::uint64_t seed, double success, double alpha = 0.5) {
     RunResult r;
     r.variant = variant;
     r.seed = seed;
@@ -56,9 +56,9 @@ const json& entry(const json& summary, const std::string& name) { return test::s
 
 TEST_CASE("the summary has per-variant intervals, medians and take-off counts") {
     const auto plan = plan_of({variant("induction", Policy::induction), variant("ebnn", Policy::lob_star)});
-    const std::vector<RunResult> runs{run("induction", 1, 0.0),  run("induction", 2, 0.05), run("induction", 3, 0.6),
-                                      run("induction", 4, 0.7), run("ebnn", 1, 0.8),       run("ebnn", 2, 0.9),
-                                      run("ebnn", 3, 0.6),      run("ebnn", 4, 0.0)};
+    const std::vector<RunResult> runs{summary_run("induction", 1, 0.0),  summary_run("induction", 2, 0.05), summary_run("induction", 3, 0.6),
+                                      summary_run("induction", 4, 0.7), summary_run("ebnn", 1, 0.8),       summary_run("ebnn", 2, 0.9),
+                                      summary_run("ebnn", 3, 0.6),      summary_run("ebnn", 4, 0.0)};
     const json s = make_summary(plan, runs, 1.0, 1);
     CHECK(s["take_off_threshold"] == 0.1);
     CHECK(s["baseline"] == "induction");  // the default: the induction variant
@@ -94,8 +94,8 @@ TEST_CASE("the summary has per-variant intervals, medians and take-off counts") 
 TEST_CASE("the paired comparison of identical variants is 0 with interval [0, 0] and p = 1") {
     const auto plan = plan_of({variant("a", Policy::induction), variant("b", Policy::lob_star)});
     std::vector<RunResult> runs;
-    for (std::uint64_t seed = 1; seed <= 6; ++seed) runs.push_back(run("a", seed, 0.1 * static_cast<double>(seed)));
-    for (std::uint64_t seed = 1; seed <= 6; ++seed) runs.push_back(run("b", seed, 0.1 * static_cast<double>(seed)));
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) runs.push_back(summary_run("a", seed, 0.1 * static_cast<double>(seed)));
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) runs.push_back(summary_run("b", seed, 0.1 * static_cast<double>(seed)));
     const json c = entry(make_summary(plan, runs, 1.0, 1), "b")["paired_vs_baseline"]["final_test_success"];
     CHECK(c["difference"] == 0.0);
     CHECK(c["ci95"] == json::array({0.0, 0.0}));
@@ -105,8 +105,8 @@ TEST_CASE("the paired comparison of identical variants is 0 with interval [0, 0]
 
 TEST_CASE("pairs are the seeds both variants ran") {
     const auto plan = plan_of({variant("base", Policy::induction), variant("other", Policy::lob_star)});
-    const std::vector<RunResult> runs{run("base", 1, 0.2), run("base", 2, 0.4), run("base", 3, 0.6),
-                                      run("other", 3, 0.9), run("other", 1, 0.5), run("other", 7, 0.0)};
+    const std::vector<RunResult> runs{summary_run("base", 1, 0.2), summary_run("base", 2, 0.4), summary_run("base", 3, 0.6),
+                                      summary_run("other", 3, 0.9), summary_run("other", 1, 0.5), summary_run("other", 7, 0.0)};
     const json c = entry(make_summary(plan, runs, 1.0, 1), "other")["paired_vs_baseline"];
     CHECK(c["pairs"] == 2);  // seeds 3 and 1; seed 7 has no partner
     CHECK(c["final_test_success"]["difference"].get<double>() == Approx((0.3 + 0.3) / 2));
@@ -116,7 +116,7 @@ TEST_CASE("the config names the baseline and the take-off threshold") {
     const auto plan = plan_of({variant("induction", Policy::induction), variant("lob", Policy::lob_star),
                                variant("static", Policy::static_alpha)},
                               {{"baseline", "lob"}, {"take_off_threshold", 0.5}});
-    const std::vector<RunResult> runs{run("induction", 1, 0.3), run("lob", 1, 0.6), run("static", 1, 0.7)};
+    const std::vector<RunResult> runs{summary_run("induction", 1, 0.3), summary_run("lob", 1, 0.6), summary_run("static", 1, 0.7)};
     const json s = make_summary(plan, runs, 1.0, 1);
     CHECK(s["baseline"] == "lob");
     CHECK(entry(s, "induction")["statistics"]["never_take_off"] == 1);
@@ -127,7 +127,7 @@ TEST_CASE("the config names the baseline and the take-off threshold") {
 
 TEST_CASE("without an induction variant or a named baseline there is no comparison") {
     const auto plan = plan_of({variant("x", Policy::lob_star), variant("y", Policy::static_alpha)});
-    const json s = make_summary(plan, {run("x", 1, 0.3), run("y", 1, 0.6)}, 1.0, 1);
+    const json s = make_summary(plan, {summary_run("x", 1, 0.3), summary_run("y", 1, 0.6)}, 1.0, 1);
     CHECK(s["baseline"].is_null());
     CHECK_FALSE(entry(s, "y").contains("paired_vs_baseline"));
     CHECK_THAT(format_summary(s), !Catch::Contains("paired vs baseline"));
@@ -142,7 +142,7 @@ TEST_CASE("a baseline that names no variant is refused by the config reader and 
         CHECK_THAT(e.what(), Catch::Contains("exp.json: /summary/baseline: no variant is named 'nope'"));
         CHECK_THAT(e.what(), Catch::Contains("'x'"));
     }
-    const json s = make_summary(plan, {run("x", 1, 0.3)}, 1.0, 1);
+    const json s = make_summary(plan, {summary_run("x", 1, 0.3)}, 1.0, 1);
     CHECK(s["baseline"].is_null());
     CHECK_THAT(s["warnings"].dump(), Catch::Contains("'nope' names no variant"));
 }
@@ -150,8 +150,8 @@ TEST_CASE("a baseline that names no variant is refused by the config reader and 
 TEST_CASE("a variant with a domain theory whose mean alpha is 0 is warned about") {
     const auto plan = plan_of({variant("induction", Policy::induction), variant("zero", Policy::static_alpha),
                                variant("fine", Policy::lob_star)});
-    const std::vector<RunResult> runs{run("induction", 1, 0.3, 0.0), run("zero", 1, 0.3, 0.0),
-                                      run("fine", 1, 0.3, 0.4)};
+    const std::vector<RunResult> runs{summary_run("induction", 1, 0.3, 0.0), summary_run("zero", 1, 0.3, 0.0),
+                                      summary_run("fine", 1, 0.3, 0.4)};
     const json s = make_summary(plan, runs, 1.0, 1);
     REQUIRE(s["warnings"].size() == 1);
     CHECK_THAT(s["warnings"][0].get<std::string>(), Catch::Contains("variant 'zero': mean alpha is 0"));
@@ -160,7 +160,7 @@ TEST_CASE("a variant with a domain theory whose mean alpha is 0 is warned about"
 
 TEST_CASE("the summary counts the runs whose exploring episodes never reached the goal") {
     const auto plan = plan_of({variant("induction", Policy::induction)});
-    std::vector<RunResult> runs{run("induction", 1, 0.0), run("induction", 2, 0.5), run("induction", 3, 0.5)};
+    std::vector<RunResult> runs{summary_run("induction", 1, 0.0), summary_run("induction", 2, 0.5), summary_run("induction", 3, 0.5)};
     runs[1].episodes[1].exploration.end = rl::EpisodeEnd::goal;
     runs[2].episodes[0].exploration.end = rl::EpisodeEnd::crash;
     const json s = make_summary(plan, runs, 1.0, 1);
@@ -177,9 +177,9 @@ TEST_CASE("the summary counts the runs whose exploring episodes never reached th
 TEST_CASE("the summary separates taking off from learning once off") {
     const auto plan = plan_of({variant("induction", Policy::induction), variant("ebnn", Policy::lob_star)});
     // Seed 1: induction never takes off; seeds 2-4: both do, ebnn 0.1 better.
-    const std::vector<RunResult> runs{run("induction", 1, 0.0), run("induction", 2, 0.5), run("induction", 3, 0.6),
-                                      run("induction", 4, 0.7), run("ebnn", 1, 0.8),      run("ebnn", 2, 0.6),
-                                      run("ebnn", 3, 0.7),      run("ebnn", 4, 0.8)};
+    const std::vector<RunResult> runs{summary_run("induction", 1, 0.0), summary_run("induction", 2, 0.5), summary_run("induction", 3, 0.6),
+                                      summary_run("induction", 4, 0.7), summary_run("ebnn", 1, 0.8),      summary_run("ebnn", 2, 0.6),
+                                      summary_run("ebnn", 3, 0.7),      summary_run("ebnn", 4, 0.8)};
     const json s = make_summary(plan, runs, 1.0, 1);
     const json& off = entry(s, "induction")["statistics"]["runs_that_take_off"];
     CHECK(off["runs"] == 3);
