@@ -22,6 +22,7 @@
 #include <string>
 
 #include "ebnn/approximator.hpp"
+#include "neighbour_cache.hpp"
 #include "neighbour_index.hpp"
 
 namespace ebnn::nearest {
@@ -83,6 +84,7 @@ private:
     Matrix Y_;           ///< m x n stored values
     Matrix S_;           ///< (m d) x n stored slopes, column-major m x d each; empty = all zero
     std::unique_ptr<NeighbourIndex> index_;  ///< over the columns of X_
+    std::unique_ptr<NeighbourCache> cache_;  ///< the neighbours of queries asked before (replay's)
 };
 
 }  // namespace ebnn::nearest

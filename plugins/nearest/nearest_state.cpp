@@ -39,6 +39,7 @@ void NearestModel::commit(Matrix X, Matrix Y, Matrix S) {
     Y_ = std::move(Y);
     S_ = std::move(S);
     index_->assign(X_, extends ? old : 0);
+    cache_->memory_changed(X_.cols(), extends ? old : 0);
 }
 
 FitReport NearestModel::fit(const TrainingSet& data) {
