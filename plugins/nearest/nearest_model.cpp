@@ -46,7 +46,7 @@ NearestModel::NearestModel(Index input_dim, Index output_dim, Options options)
     Y_.resize(m_, 0);
     index_ = std::make_unique<NeighbourIndex>(inv_scale2_);
     index_->assign(X_, 0);
-    cache_ = std::make_unique<NeighbourCache>();
+    cache_ = std::make_unique<NeighbourCache>(opt_.neighbors);
 }
 
 void NearestModel::evaluate(ConstVectorRef x, VectorRef y, const double* v, double* out) const {

@@ -1,6 +1,7 @@
 // NeighbourCache (see neighbour_cache.hpp).
 #include "neighbour_cache.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 namespace ebnn::nearest {
@@ -18,20 +19,45 @@ std::uint64_t key_of(ConstVectorRef x) {
     return h;
 }
 
-bool same_bits(const std::vector<double>& a, ConstVectorRef x) {
-    return static_cast<Index>(a.size()) == x.size() && std::memcmp(a.data(), x.data(), a.size() * sizeof(double)) == 0;
-}
-
 }  // namespace
 
 void NeighbourCache::memory_changed(Index n, Index keep) {
     std::lock_guard lock(mutex_);
+    const std::size_t asked = asked_;
     ++epoch_;
+    asked_ = 0;
     if (keep == 0 || n < keep) {
-        entries_.clear();
+        compact(0);
         return;
     }
-    std::erase_if(entries_, [&](const auto& e) { return e.second.used + 1 < epoch_ || e.second.seen > keep; });
+    // Entries found among points that changed go at once; the others once
+    // most were not asked for a whole epoch (at least half go then, so each
+    // entry is copied a bounded number of times).
+    if (max_seen_ > keep || entries_.size() > 2 * asked) compact(keep);
+}
+
+void NeighbourCache::compact(Index valid) {
+    std::size_t kept = 0;
+    max_seen_ = 0;
+    slot_.clear();
+    const auto d = static_cast<std::size_t>(std::max<Index>(d_, 0)), w = static_cast<std::size_t>(width_);
+    for (std::size_t i = 0; i < entries_.size(); ++i) {
+        const Entry& e = entries_[i];
+        if (valid == 0 || e.seen > valid || e.used + 1 < epoch_) continue;
+        if (kept != i) {
+            entries_[kept] = e;
+            std::copy_n(queries_.begin() + static_cast<std::ptrdiff_t>(i * d), d, queries_.begin() + static_cast<std::ptrdiff_t>(kept * d));
+            std::copy_n(dist2_.begin() + static_cast<std::ptrdiff_t>(i * w), w, dist2_.begin() + static_cast<std::ptrdiff_t>(kept * w));
+            std::copy_n(index_.begin() + static_cast<std::ptrdiff_t>(i * w), w, index_.begin() + static_cast<std::ptrdiff_t>(kept * w));
+        }
+        slot_[e.key] = kept;
+        max_seen_ = std::max(max_seen_, e.seen);
+        ++kept;
+    }
+    entries_.resize(kept);
+    queries_.resize(kept * d);
+    dist2_.resize(kept * w);
+    index_.resize(kept * w);
 }
 
 std::size_t NeighbourCache::size() const {
@@ -41,36 +67,54 @@ std::size_t NeighbourCache::size() const {
 
 bool NeighbourCache::recall(std::uint64_t key, ConstVectorRef x, Index k, Neighbours& out, Index& seen) {
     std::lock_guard lock(mutex_);
-    const auto it = entries_.find(key);
-    if (it == entries_.end() || !same_bits(it->second.query, x)) return false;
-    Entry& e = it->second;
-    const auto held = static_cast<Index>(e.dist2.size());
+    const auto it = slot_.find(key);
+    if (it == slot_.end()) return false;
+    const std::size_t i = it->second;
+    Entry& e = entries_[i];
+    const auto d = static_cast<std::size_t>(d_), w = static_cast<std::size_t>(width_);
+    if (std::memcmp(queries_.data() + i * d, x.data(), d * sizeof(double)) != 0) return false;
     // Fewer than k held is enough only if they were all the points there were.
-    if (held < k && held != e.seen) return false;
+    if (e.held < k && e.held != e.seen) return false;
     out.reset(k);
-    for (Index i = 0; i < held; ++i) out.offer(e.dist2[static_cast<std::size_t>(i)], e.index[static_cast<std::size_t>(i)]);
-    e.used = epoch_;
+    for (std::size_t j = 0; j < static_cast<std::size_t>(e.held); ++j) out.offer(dist2_[i * w + j], index_[i * w + j]);
+    if (e.used != epoch_) e.used = epoch_, ++asked_;
     seen = e.seen;
     return true;
 }
 
 void NeighbourCache::remember(std::uint64_t key, ConstVectorRef x, const Neighbours& found, Index seen) {
     std::lock_guard lock(mutex_);
-    Entry& e = entries_[key];
-    e.query.assign(x.data(), x.data() + x.size());
-    e.dist2.resize(static_cast<std::size_t>(found.size()));
-    e.index.resize(e.dist2.size());
-    for (Index i = 0; i < found.size(); ++i) {
-        e.dist2[static_cast<std::size_t>(i)] = found.dist2(i);
-        e.index[static_cast<std::size_t>(i)] = found.index(i);
+    const auto d = static_cast<std::size_t>(d_), w = static_cast<std::size_t>(width_);
+    auto [it, added] = slot_.try_emplace(key, entries_.size());
+    const std::size_t i = it->second;
+    if (added) {
+        entries_.push_back({key, 0, 0, epoch_ - 1});
+        queries_.resize(queries_.size() + d);
+        dist2_.resize(dist2_.size() + w);
+        index_.resize(index_.size() + w);
     }
+    Entry& e = entries_[i];  // a new entry, or x's, or one whose key x shares (replaced)
+    std::copy_n(x.data(), d, queries_.begin() + static_cast<std::ptrdiff_t>(i * d));
+    e.held = found.size();
+    for (std::size_t j = 0; j < static_cast<std::size_t>(e.held); ++j) {
+        dist2_[i * w + j] = found.dist2(static_cast<Index>(j));
+        index_[i * w + j] = found.index(static_cast<Index>(j));
+    }
+    e.key = key;
     e.seen = seen;
-    e.used = epoch_;
+    if (e.used != epoch_) e.used = epoch_, ++asked_;
+    max_seen_ = std::max(max_seen_, seen);
 }
 
 void NeighbourCache::search(ConstVectorRef x, Index k, const NeighbourIndex& index, const Matrix& points,
                             const Vector& inv_scale2, Neighbours& out) {
-    if (!x.allFinite()) return index.search(x, k, out);  // NaN ranks by offer order: not worth keeping
+    // NaN ranks by offer order, and more neighbours than kept need a search.
+    if (k > width_ || !x.allFinite()) return index.search(x, k, out);
+    {
+        std::lock_guard lock(mutex_);
+        if (d_ < 0) d_ = x.size();
+        if (d_ != x.size()) return index.search(x, k, out);
+    }
     const std::uint64_t key = key_of(x);
     const Index n = points.cols(), d = x.size();
     Index seen = 0;

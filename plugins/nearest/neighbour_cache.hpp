@@ -9,10 +9,10 @@
 // the answer of a full search, found at the cost of the new points alone:
 // replay's queries stop growing dearer with the memory.
 //
-// Entries that no query used during a whole memory change are dropped then,
-// so the cache holds about two replays' worth of queries. Thread-safe.
+// Entries not asked for since the memory last changed are dropped at a
+// change once they are most of the cache, so it holds at most about twice
+// one replay's queries. Thread-safe.
 #include <cstdint>
-#include <memory>
 #include <mutex>
 #include <unordered_map>
 #include <vector>
@@ -23,6 +23,9 @@ namespace ebnn::nearest {
 
 class NeighbourCache {
 public:
+    /// Keeps up to `width` neighbours per query (asked for more, it searches).
+    explicit NeighbourCache(Index width) : width_(width) {}
+
     /// The memory now has `n` points, of which the first `keep` are those
     /// of before, unchanged (0: none are).
     void memory_changed(Index n, Index keep);
@@ -37,21 +40,33 @@ public:
     std::size_t size() const;
 
 private:
-    struct Entry {
-        std::vector<double> query;  ///< x, bit for bit
-        std::vector<double> dist2;  ///< its nearest when `seen` points were stored, sorted
-        std::vector<Index> index;
-        Index seen = 0;
-        std::uint64_t used = 0;  ///< the last epoch it was asked in
-    };
     /// The cached neighbours of x into `out` and the memory size they were
     /// found in; false if none are cached, or too few for k.
     bool recall(std::uint64_t key, ConstVectorRef x, Index k, Neighbours& out, Index& seen);
     void remember(std::uint64_t key, ConstVectorRef x, const Neighbours& found, Index seen);
+    /// Keeps only the entries asked in the last epoch and found in at most
+    /// `valid` points, in their order.
+    void compact(Index valid);
 
+    // Entries in the order first asked (replay asks in the same order every
+    // time, so it reads these arrays front to back): per entry a key, the
+    // query (d values, bit for bit), up to width_ (distance^2, index) pairs.
+    struct Entry {
+        std::uint64_t key;
+        Index seen;          ///< the memory size its neighbours were found in
+        Index held;          ///< neighbours kept
+        std::uint64_t used;  ///< the last epoch it was asked in
+    };
+    const Index width_;
+    Index d_ = -1;  ///< the query size (fixed by the first)
     mutable std::mutex mutex_;
-    std::unordered_map<std::uint64_t, Entry> entries_;
-    std::uint64_t epoch_ = 0;  ///< memory changes so far
+    std::vector<Entry> entries_;
+    std::vector<double> queries_, dist2_;
+    std::vector<Index> index_;
+    std::unordered_map<std::uint64_t, std::size_t> slot_;  ///< key -> entry
+    std::uint64_t epoch_ = 0;                              ///< memory changes so far
+    std::size_t asked_ = 0;                                ///< entries asked in this epoch
+    Index max_seen_ = 0;                                   ///< the largest `seen` of an entry
 };
 
 }  // namespace ebnn::nearest

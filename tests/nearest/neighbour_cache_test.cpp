@@ -34,7 +34,7 @@ struct Replay {
     Vector w = Vector::Ones(d);
     std::vector<Vector> queries;
     nearest::NeighbourIndex index{w, nearest::SearchPolicy{nearest::SearchPolicy::Mode::tree, 0}};
-    NeighbourCache cache;
+    NeighbourCache cache{3};
     Matrix X{d, 0};
 
     Replay() {
