@@ -1,17 +1,10 @@
 #pragma once
 // Small, fast settings for the cup tests (the tutorial's cup.json is larger).
-#include <string>
-#include <vector>
-
 #include <nlohmann/json.hpp>
 
 #include "cup/config.hpp"
-#include "cup/features.hpp"
 
 namespace ebnn::cup::test {
-
-/// The cup's feature names, as the rule parser takes them.
-inline std::vector<std::string> feature_list() { return {feature_names().begin(), feature_names().end()}; }
 
 inline nlohmann::json small_net(nlohmann::json hidden, const char* activation, double lr, int epochs) {
     return {{"approximator", "mlp"},

@@ -5,12 +5,10 @@
 
 #include "cup/ebl_demo.hpp"
 #include "cup/features.hpp"
-#include "cup_test_support.hpp"
 
 using namespace ebnn::cup;
 
 namespace {
-using ebnn::cup::test::feature_list;
 HornTheory load_theory(const char* file) { return HornTheory::load(std::string(EBNN_CUP_SOURCE_DIR "/") + file, feature_list()); }
 std::vector<std::string> learned(const EblOutcome& o) {
     std::vector<std::string> out;

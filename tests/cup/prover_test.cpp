@@ -7,14 +7,12 @@
 
 #include "cup/ebl_demo.hpp"
 #include "cup/features.hpp"
-#include "cup_test_support.hpp"
 
 using namespace ebnn::cup;
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 
 namespace {
-using ebnn::cup::test::feature_list;
 HornTheory parse_theory(const std::string& text, const RuleLimits& limits = {}) {
     return HornTheory::parse(text, "t.rules", feature_list(), limits);
 }

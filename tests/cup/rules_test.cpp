@@ -2,13 +2,11 @@
 #include <catch2/catch.hpp>
 
 #include "cup/features.hpp"
-#include "cup_test_support.hpp"
 #include "cup/horn.hpp"
 
 using namespace ebnn::cup;
 
 namespace {
-using ebnn::cup::test::feature_list;
 
 RuleFileError refusal(const std::string& text) {
     try {

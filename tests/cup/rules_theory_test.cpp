@@ -16,7 +16,6 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-using ebnn::cup::test::feature_list;
 
 TheoryConcepts concepts_of(const std::string& file) {
     const auto path = std::filesystem::path(EBNN_CUP_SOURCE_DIR) / file;

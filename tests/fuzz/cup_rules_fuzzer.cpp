@@ -12,7 +12,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace ebnn::cup;
-    static const std::vector<std::string> features(feature_names().begin(), feature_names().end());
+    static const std::vector<std::string> features = feature_list();
     ebnn::fuzz::expect_only_ebnn_errors([&] {
         const auto theory = HornTheory::parse(ebnn::fuzz::as_text(data, size), "fuzz.rules", features);
         if (!theory.has_rules_for("is_cup")) return;

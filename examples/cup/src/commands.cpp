@@ -39,8 +39,6 @@ private:
     std::string text_;
 };
 
-std::vector<std::string> feature_list() { return {feature_names().begin(), feature_names().end()}; }
-
 }  // namespace
 
 std::string run_ebl_command(const CupConfig& config, const std::optional<fs::path>& rules_override, std::ostream& out) {

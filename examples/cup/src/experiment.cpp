@@ -118,7 +118,7 @@ ExperimentResults run_experiment(const CupConfig& config, PluginRegistry& regist
     bool need_strong = false, need_weak = false;
     // Theories trained from rule files, by label, in scenario order.
     std::vector<std::pair<std::string, TheoryConcepts>> rule_theories;
-    const std::vector<std::string> features(feature_names().begin(), feature_names().end());
+    const std::vector<std::string> features = feature_list();
     for (const auto& s : config.scenarios) {
         methods.push_back(s.name);
         policies.push_back(make_arbitration(s.arbitration, "scenario " + s.name));

@@ -11,6 +11,8 @@ const std::array<std::string, kPredicateCount>& feature_names() {
     return names;
 }
 
+std::vector<std::string> feature_list() { return {feature_names().begin(), feature_names().end()}; }
+
 const std::array<std::string, kInputCount>& input_names() {
     static const std::array<std::string, kInputCount> names{
         "is_light",  "has_handle",  "made_of_Styrofoam", "upward_concave", "color_red",

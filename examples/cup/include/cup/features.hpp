@@ -52,6 +52,9 @@ inline constexpr Index kInputCount = 9;
 /// The feature predicates a rule file may use, in Fig. 1 order.
 const std::array<std::string, kPredicateCount>& feature_names();
 
+/// feature_names() as the list HornTheory::parse and load take.
+std::vector<std::string> feature_list();
+
 /// Names of the network inputs, in input-vector order.
 const std::array<std::string, kInputCount>& input_names();
 
