@@ -46,7 +46,7 @@ NearestModel::NearestModel(Index input_dim, Index output_dim, Options options)
     Y_.resize(m_, 0);
     index_ = std::make_unique<NeighbourIndex>(inv_scale2_);
     index_->assign(X_, 0);
-    cache_ = std::make_unique<NeighbourCache>(opt_.neighbors);
+    cache_ = std::make_unique<NeighbourCache>(d_, opt_.neighbors);
 }
 
 void NearestModel::evaluate(ConstVectorRef x, VectorRef y, const double* v, double* out) const {
@@ -87,7 +87,7 @@ void NearestModel::evaluate_memory(ConstVectorRef x, VectorRef y, const double* 
     Scratch& s = scratch;
     s.fit(K, d_, m_);
 
-    cache_->search(x, K, *index_, X_, inv_scale2_, s.near);  // sorted; ties: the earlier stored point first
+    cache_->search(x, K, *index_, s.near);  // sorted; ties: the earlier stored point first
 
     const bool weighted = opt_.weighting == Weighting::inverse_distance && K > 1;
     double U = 0.0;

@@ -40,7 +40,7 @@ void NeighbourCache::compact(Index valid) {
     std::size_t kept = 0;
     max_seen_ = 0;
     slot_.clear();
-    const auto d = static_cast<std::size_t>(std::max<Index>(d_, 0)), w = static_cast<std::size_t>(width_);
+    const auto d = static_cast<std::size_t>(d_), w = static_cast<std::size_t>(width_);
     for (std::size_t i = 0; i < entries_.size(); ++i) {
         const Entry& e = entries_[i];
         if (valid == 0 || e.seen > valid || e.used + 1 < epoch_) continue;
@@ -106,24 +106,18 @@ void NeighbourCache::remember(std::uint64_t key, ConstVectorRef x, const Neighbo
     max_seen_ = std::max(max_seen_, seen);
 }
 
-void NeighbourCache::search(ConstVectorRef x, Index k, const NeighbourIndex& index, const Matrix& points,
-                            const Vector& inv_scale2, Neighbours& out) {
+void NeighbourCache::search(ConstVectorRef x, Index k, const NeighbourIndex& index, Neighbours& out) {
     // NaN ranks by offer order, and more neighbours than kept need a search.
-    if (k > width_ || !x.allFinite()) return index.search(x, k, out);
-    {
-        std::lock_guard lock(mutex_);
-        if (d_ < 0) d_ = x.size();
-        if (d_ != x.size()) return index.search(x, k, out);
-    }
+    if (k > width_ || x.size() != d_ || !x.allFinite()) return index.search(x, k, out);
     const std::uint64_t key = key_of(x);
-    const Index n = points.cols(), d = x.size();
+    const Index n = index.size();
     Index seen = 0;
     if (!recall(key, x, k, out, seen)) {
         index.search(x, k, out);
     } else if (seen == n) {
         return;  // nothing was added since
     } else {
-        for (Index i = seen; i < n; ++i) out.offer(scaled_distance2(x.data(), points.col(i).data(), inv_scale2.data(), d), i);
+        index.offer_from(x, seen, out);
     }
     remember(key, x, out, n);
 }

@@ -23,18 +23,17 @@ namespace ebnn::nearest {
 
 class NeighbourCache {
 public:
-    /// Keeps up to `width` neighbours per query (asked for more, it searches).
-    explicit NeighbourCache(Index width) : width_(width) {}
+    /// For queries of `dims` values; keeps up to `width` neighbours per
+    /// query (asked for more, it searches).
+    NeighbourCache(Index dims, Index width) : d_(dims), width_(width) {}
 
     /// The memory now has `n` points, of which the first `keep` are those
     /// of before, unchanged (0: none are).
     void memory_changed(Index n, Index keep);
 
-    /// The min(k, n) nearest columns of `points` to x into `out`, sorted:
-    /// what index.search(x, k, out) gives, from the cache where x was asked
-    /// before. `points` and `inv_scale2` are those `index` was built on.
-    void search(ConstVectorRef x, Index k, const NeighbourIndex& index, const Matrix& points,
-                const Vector& inv_scale2, Neighbours& out);
+    /// What index.search(x, k, out) gives, from the cache where x was
+    /// asked before. `index` is the one whose changes this cache was told.
+    void search(ConstVectorRef x, Index k, const NeighbourIndex& index, Neighbours& out);
 
     /// The queries held.
     std::size_t size() const;
@@ -57,8 +56,7 @@ private:
         Index held;          ///< neighbours kept
         std::uint64_t used;  ///< the last epoch it was asked in
     };
-    const Index width_;
-    Index d_ = -1;  ///< the query size (fixed by the first)
+    const Index d_, width_;
     mutable std::mutex mutex_;
     std::vector<Entry> entries_;
     std::vector<double> queries_, dist2_;

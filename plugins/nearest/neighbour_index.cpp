@@ -203,15 +203,15 @@ bool NeighbourIndex::tree_pays(const Matrix& points, Index k) {
     return 5 * evaluations < static_cast<std::size_t>(3 * kProbes * n);  // under 60% of a scan's
 }
 
-void NeighbourIndex::scan(ConstVectorRef x, Neighbours& out) const {
-    const Index n = points_ ? points_->cols() : 0, d = x.size();
-    for (Index i = 0; i < n; ++i)
+void NeighbourIndex::offer_from(ConstVectorRef x, Index begin, Neighbours& out) const {
+    const Index n = size(), d = x.size();
+    for (Index i = begin; i < n; ++i)
         out.offer(scaled_distance2(x.data(), points_->col(i).data(), inv_scale2_.data(), d), i);
 }
 
 void NeighbourIndex::search(ConstVectorRef x, Index k, Neighbours& out) const {
     out.reset(k);
-    if (!main_ || !x.allFinite()) return scan(x, out);  // a tree cannot rank NaN; a scan keeps the old order
+    if (!main_ || !x.allFinite()) return offer_from(x, 0, out);  // a tree cannot rank NaN; a scan keeps the old order
     main_->search(x.data(), out);
     if (recent_) recent_->search(x.data(), out);
 }

@@ -102,13 +102,20 @@ public:
     /// The min(k, n) nearest points to x into `out`, sorted.
     void search(ConstVectorRef x, Index k, Neighbours& out) const;
 
+    /// Offers the points from `begin` on to `out`, one by one: the scan a
+    /// search makes without trees, and the NeighbourCache's look at the
+    /// points appended since it last searched.
+    void offer_from(ConstVectorRef x, Index begin, Neighbours& out) const;
+
+    /// The points indexed.
+    Index size() const { return points_ ? points_->cols() : 0; }
+
     /// Whether queries use trees (else a linear scan).
     bool uses_tree() const { return main_ != nullptr; }
 
     struct Tree;  // a k-d tree over a range of the columns (neighbour_index.cpp)
 
 private:
-    void scan(ConstVectorRef x, Neighbours& out) const;
     bool tree_pays(const Matrix& points, Index k);
 
     Vector inv_scale2_;

@@ -34,7 +34,7 @@ struct Replay {
     Vector w = Vector::Ones(d);
     std::vector<Vector> queries;
     nearest::NeighbourIndex index{w, nearest::SearchPolicy{nearest::SearchPolicy::Mode::tree, 0}};
-    NeighbourCache cache{3};
+    NeighbourCache cache{d, 3};
     Matrix X{d, 0};
 
     Replay() {
@@ -52,7 +52,7 @@ struct Replay {
         const Index k = std::min<Index>(3, X.cols());
         for (const auto& x : queries) {
             nearest::Neighbours cached, searched;
-            cache.search(x, k, index, X, w, cached);
+            cache.search(x, k, index, cached);
             index.search(x, k, searched);
             REQUIRE(answer_of(cached) == answer_of(searched));
         }
@@ -104,7 +104,7 @@ TEST_CASE("neighbour cache: a NaN query is a full search's and is not kept") {
     Vector x = Vector::Constant(Replay::d, 1.0);
     x(1) = std::numeric_limits<double>::quiet_NaN();
     nearest::Neighbours cached, searched;
-    r.cache.search(x, 3, r.index, r.X, r.w, cached);
+    r.cache.search(x, 3, r.index, cached);
     r.index.search(x, 3, searched);
     CHECK(answer_of(cached).size() == 3);
     for (Index k = 0; k < 3; ++k) CHECK(cached.index(k) == searched.index(k));
