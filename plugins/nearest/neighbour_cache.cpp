@@ -55,6 +55,7 @@ void NeighbourCache::compact(Index valid) {
         ++kept;
     }
     entries_.resize(kept);
+    next_ = 0;
     queries_.resize(kept * d);
     dist2_.resize(kept * w);
     index_.resize(kept * w);
@@ -65,16 +66,28 @@ std::size_t NeighbourCache::size() const {
     return entries_.size();
 }
 
-bool NeighbourCache::recall(std::uint64_t key, ConstVectorRef x, Index k, Neighbours& out, Index& seen) {
+std::size_t NeighbourCache::find(std::uint64_t key, ConstVectorRef x) const {
+    std::size_t i = next_;
+    if (i >= entries_.size() || entries_[i].key != key) {
+        const auto it = slot_.find(key);
+        if (it == slot_.end()) return none;
+        i = it->second;
+    }
+    const auto d = static_cast<std::size_t>(d_);
+    return std::memcmp(queries_.data() + i * d, x.data(), d * sizeof(double)) == 0 ? i : none;
+}
+
+bool NeighbourCache::recall(std::uint64_t key, ConstVectorRef x, Index k, Neighbours& out, Index& seen,
+                            std::size_t& slot) {
     std::lock_guard lock(mutex_);
-    const auto it = slot_.find(key);
-    if (it == slot_.end()) return false;
-    const std::size_t i = it->second;
+    slot = find(key, x);
+    if (slot == none) return false;
+    const std::size_t i = slot;
+    next_ = i + 1;
     Entry& e = entries_[i];
-    const auto d = static_cast<std::size_t>(d_), w = static_cast<std::size_t>(width_);
-    if (std::memcmp(queries_.data() + i * d, x.data(), d * sizeof(double)) != 0) return false;
     // Fewer than k held is enough only if they were all the points there were.
     if (e.held < k && e.held != e.seen) return false;
+    const auto w = static_cast<std::size_t>(width_);
     out.reset(k);
     for (std::size_t j = 0; j < static_cast<std::size_t>(e.held); ++j) out.offer(dist2_[i * w + j], index_[i * w + j]);
     if (e.used != epoch_) e.used = epoch_, ++asked_;
@@ -82,19 +95,24 @@ bool NeighbourCache::recall(std::uint64_t key, ConstVectorRef x, Index k, Neighb
     return true;
 }
 
-void NeighbourCache::remember(std::uint64_t key, ConstVectorRef x, const Neighbours& found, Index seen) {
+void NeighbourCache::remember(std::uint64_t key, ConstVectorRef x, const Neighbours& found, Index seen,
+                              std::size_t slot) {
     std::lock_guard lock(mutex_);
     const auto d = static_cast<std::size_t>(d_), w = static_cast<std::size_t>(width_);
-    auto [it, added] = slot_.try_emplace(key, entries_.size());
-    const std::size_t i = it->second;
-    if (added) {
-        entries_.push_back({key, 0, 0, epoch_ - 1});
-        queries_.resize(queries_.size() + d);
-        dist2_.resize(dist2_.size() + w);
-        index_.resize(index_.size() + w);
+    std::size_t i = slot;
+    if (i == none) {
+        const auto [it, added] = slot_.try_emplace(key, entries_.size());
+        i = it->second;  // a new entry, or one whose key x shares (replaced)
+        if (added) {
+            entries_.push_back({key, 0, 0, epoch_ - 1});
+            queries_.resize(queries_.size() + d);
+            dist2_.resize(dist2_.size() + w);
+            index_.resize(index_.size() + w);
+        }
+        std::copy_n(x.data(), d, queries_.begin() + static_cast<std::ptrdiff_t>(i * d));
+        next_ = i + 1;
     }
-    Entry& e = entries_[i];  // a new entry, or x's, or one whose key x shares (replaced)
-    std::copy_n(x.data(), d, queries_.begin() + static_cast<std::ptrdiff_t>(i * d));
+    Entry& e = entries_[i];
     e.held = found.size();
     for (std::size_t j = 0; j < static_cast<std::size_t>(e.held); ++j) {
         dist2_[i * w + j] = found.dist2(static_cast<Index>(j));
@@ -112,14 +130,16 @@ void NeighbourCache::search(ConstVectorRef x, Index k, const NeighbourIndex& ind
     const std::uint64_t key = key_of(x);
     const Index n = index.size();
     Index seen = 0;
-    if (!recall(key, x, k, out, seen)) {
+    // Slots stay valid until the memory changes, which no search overlaps.
+    std::size_t slot = none;
+    if (!recall(key, x, k, out, seen, slot)) {
         index.search(x, k, out);
     } else if (seen == n) {
         return;  // nothing was added since
     } else {
         index.offer_from(x, seen, out);
     }
-    remember(key, x, out, n);
+    remember(key, x, out, n, slot);
 }
 
 }  // namespace ebnn::nearest

@@ -11,7 +11,9 @@
 //
 // Entries not asked for since the memory last changed are dropped at a
 // change once they are most of the cache, so it holds at most about twice
-// one replay's queries. Thread-safe.
+// one replay's queries. Replay asks in the same order every time, so the
+// entry after the last one found is tried before the hash map: a hit then
+// reads the arrays front to back. Thread-safe.
 #include <cstdint>
 #include <mutex>
 #include <unordered_map>
@@ -39,10 +41,16 @@ public:
     std::size_t size() const;
 
 private:
+    static constexpr std::size_t none = static_cast<std::size_t>(-1);
+    /// The entry holding x (its key `key`), or `none`.
+    std::size_t find(std::uint64_t key, ConstVectorRef x) const;
     /// The cached neighbours of x into `out` and the memory size they were
-    /// found in; false if none are cached, or too few for k.
-    bool recall(std::uint64_t key, ConstVectorRef x, Index k, Neighbours& out, Index& seen);
-    void remember(std::uint64_t key, ConstVectorRef x, const Neighbours& found, Index seen);
+    /// found in; false if none are cached, or too few for k. `slot` is x's
+    /// entry, or `none`.
+    bool recall(std::uint64_t key, ConstVectorRef x, Index k, Neighbours& out, Index& seen, std::size_t& slot);
+    /// Stores `found` as x's neighbours in entry `slot` (`none`: x's entry,
+    /// added if there is none).
+    void remember(std::uint64_t key, ConstVectorRef x, const Neighbours& found, Index seen, std::size_t slot);
     /// Keeps only the entries asked in the last epoch and found in at most
     /// `valid` points, in their order.
     void compact(Index valid);
@@ -64,6 +72,7 @@ private:
     std::unordered_map<std::uint64_t, std::size_t> slot_;  ///< key -> entry
     std::uint64_t epoch_ = 0;                              ///< memory changes so far
     std::size_t asked_ = 0;                                ///< entries asked in this epoch
+    std::size_t next_ = 0;                                 ///< the entry after the last one asked
     Index max_seen_ = 0;                                   ///< the largest `seen` of an entry
 };
 

@@ -110,3 +110,19 @@ TEST_CASE("neighbour cache: a NaN query is a full search's and is not kept") {
     for (Index k = 0; k < 3; ++k) CHECK(cached.index(k) == searched.index(k));
     CHECK(r.cache.size() == 0);
 }
+
+TEST_CASE("neighbour cache: queries asked in another order than first are still a full search's") {
+    // The cache tries the entry after the last one asked first: replay's
+    // order. Any other order must fall back to the key, never to a guess.
+    Replay r;
+    r.store(r.all.leftCols(80), 0);
+    r.check_every_query();
+    std::reverse(r.queries.begin(), r.queries.end());
+    r.store(r.all.leftCols(90), 80);
+    r.check_every_query();
+    r.queries.insert(r.queries.begin() + 5, r.queries[5]);  // the same query twice in a row
+    for (std::size_t i = 0; i + 7 < r.queries.size(); i += 7) std::swap(r.queries[i], r.queries[i + 7]);
+    r.store(r.all.leftCols(130), 90);
+    r.check_every_query();
+    r.check_every_query();
+}
