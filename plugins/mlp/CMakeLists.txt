@@ -2,7 +2,7 @@
 # object library so tests/mlp can link the internals (exact weight gradients
 # are checked there) without compiling the Eigen-heavy files twice.
 add_library(ebnn_mlp_objects OBJECT
-  network.cpp scaler.cpp slope_gradient.cpp optimizer.cpp trainer.cpp mlp_model.cpp)
+  network.cpp scaler.cpp sigmoid.cpp slope_gradient.cpp optimizer.cpp trainer.cpp mlp_model.cpp)
 set_target_properties(ebnn_mlp_objects PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden

@@ -4,15 +4,33 @@
 #include <Eigen/Core>
 
 #include "network.hpp"
+#include "sigmoid.hpp"
 
 namespace ebnn::mlp {
 
 /// z <- act(z), elementwise.
 template <class Derived>
 void activate(Activation f, Eigen::MatrixBase<Derived>& z) {
+    // On direct storage Eigen walks one array (a matrix, a map) or one per
+    // column (a block of columns); sigmoid_in_place on the same arrays gives
+    // the bits of Eigen's expression (see sigmoid.hpp).
+    // (Eigen 3.4 puts LinearAccessBit on the evaluator, not the expression;
+    // fixed sizes may take other walks and keep Eigen's expression.)
+    constexpr bool direct = (Derived::Flags & Eigen::DirectAccessBit) && Derived::InnerStrideAtCompileTime == 1 &&
+                            Derived::SizeAtCompileTime == Eigen::Dynamic;
+    constexpr bool linear = (Eigen::internal::evaluator<Derived>::Flags & Eigen::LinearAccessBit) != 0;
     switch (f) {
         case Activation::linear: break;
-        case Activation::sigmoid: z.array() = 1.0 / (1.0 + (-z.array()).exp()); break;
+        case Activation::sigmoid:
+            if constexpr (direct && linear) {
+                sigmoid_in_place(z.derived().data(), static_cast<std::size_t>(z.size()));
+            } else if constexpr (direct) {
+                for (Eigen::Index j = 0; j < z.outerSize(); ++j)
+                    sigmoid_in_place(z.derived().data() + j * z.outerStride(), static_cast<std::size_t>(z.innerSize()));
+            } else {
+                z.array() = 1.0 / (1.0 + (-z.array()).exp());
+            }
+            break;
         case Activation::tanh: z.array() = z.array().tanh(); break;
     }
 }

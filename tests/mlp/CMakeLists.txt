@@ -5,7 +5,7 @@
 ebnn_add_test(NAME test_mlp
   SOURCES derivatives_test.cpp gradient_test.cpp fit_test.cpp persistence_test.cpp
           params_test.cpp threads_test.cpp conformance_test.cpp
-          trainer_test.cpp
+          trainer_test.cpp sigmoid_test.cpp
   LIBS ebnn_mlp_objects ebnn::heap_counter_hook)  # the conformance check counts allocations
 add_dependencies(test_mlp ebnn-mlp)
 
