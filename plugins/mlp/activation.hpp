@@ -11,11 +11,11 @@ namespace ebnn::mlp {
 /// z <- act(z), elementwise.
 template <class Derived>
 void activate(Activation f, Eigen::MatrixBase<Derived>& z) {
-    // On direct storage Eigen walks one array (a matrix, a map) or one per
-    // column (a block of columns); sigmoid_in_place on the same arrays gives
-    // the bits of Eigen's expression (see sigmoid.hpp).
-    // (Eigen 3.4 puts LinearAccessBit on the evaluator, not the expression;
-    // fixed sizes may take other walks and keep Eigen's expression.)
+    // On direct storage of dynamic size Eigen walks one array (a matrix, a
+    // map, leading columns: LinearAccessBit, which Eigen 3.4 puts on the
+    // evaluator) or one array per column (a block of rows);
+    // sigmoid_in_place on the same arrays gives the bits of Eigen's
+    // expression (see sigmoid.hpp). Anything else keeps the expression.
     constexpr bool direct = (Derived::Flags & Eigen::DirectAccessBit) && Derived::InnerStrideAtCompileTime == 1 &&
                             Derived::SizeAtCompileTime == Eigen::Dynamic;
     constexpr bool linear = (Eigen::internal::evaluator<Derived>::Flags & Eigen::LinearAccessBit) != 0;

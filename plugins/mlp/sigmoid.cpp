@@ -24,7 +24,8 @@ namespace {
 // and pldexp<Packet2d>, lane for lane: Eigen's pmin(a, b) is min_pd(b, a)
 // and pmax(a, b) max_pd(b, a) (std::min's NaN rule), pmadd(a, b, c) is
 // a * b + c in two roundings (no FMA on the baseline).
-__attribute__((target("avx2"))) __m256d c(double v) { return _mm256_set1_pd(v); }
+/// v in every lane.
+__attribute__((target("avx2"))) __m256d splat(double v) { return _mm256_set1_pd(v); }
 
 /// 2^k per lane, for integers k with k + 1023 in [1, 2046].
 __attribute__((target("avx2"))) __m256d pow2(__m128i k) {
@@ -32,24 +33,24 @@ __attribute__((target("avx2"))) __m256d pow2(__m128i k) {
 }
 
 __attribute__((target("avx2"))) __m256d exp4(__m256d x0) {
-    __m256d x = _mm256_max_pd(c(-709.784), _mm256_min_pd(c(709.784), x0));
-    __m256d fx = _mm256_floor_pd(_mm256_add_pd(_mm256_mul_pd(c(1.4426950408889634073599), x), c(0.5)));
-    x = _mm256_sub_pd(x, _mm256_mul_pd(fx, c(0.693145751953125)));
-    x = _mm256_sub_pd(x, _mm256_mul_pd(fx, c(1.42860682030941723212e-6)));
+    __m256d x = _mm256_max_pd(splat(-709.784), _mm256_min_pd(splat(709.784), x0));
+    __m256d fx = _mm256_floor_pd(_mm256_add_pd(_mm256_mul_pd(splat(1.4426950408889634073599), x), splat(0.5)));
+    x = _mm256_sub_pd(x, _mm256_mul_pd(fx, splat(0.693145751953125)));
+    x = _mm256_sub_pd(x, _mm256_mul_pd(fx, splat(1.42860682030941723212e-6)));
     const __m256d x2 = _mm256_mul_pd(x, x);
-    __m256d px = c(1.26177193074810590878e-4);
-    px = _mm256_add_pd(_mm256_mul_pd(px, x2), c(3.02994407707441961300e-2));
-    px = _mm256_add_pd(_mm256_mul_pd(px, x2), c(9.99999999999999999910e-1));
+    __m256d px = splat(1.26177193074810590878e-4);
+    px = _mm256_add_pd(_mm256_mul_pd(px, x2), splat(3.02994407707441961300e-2));
+    px = _mm256_add_pd(_mm256_mul_pd(px, x2), splat(9.99999999999999999910e-1));
     px = _mm256_mul_pd(px, x);
-    __m256d qx = c(3.00198505138664455042e-6);
-    qx = _mm256_add_pd(_mm256_mul_pd(qx, x2), c(2.52448340349684104192e-3));
-    qx = _mm256_add_pd(_mm256_mul_pd(qx, x2), c(2.27265548208155028766e-1));
-    qx = _mm256_add_pd(_mm256_mul_pd(qx, x2), c(2.00000000000000000009e0));
+    __m256d qx = splat(3.00198505138664455042e-6);
+    qx = _mm256_add_pd(_mm256_mul_pd(qx, x2), splat(2.52448340349684104192e-3));
+    qx = _mm256_add_pd(_mm256_mul_pd(qx, x2), splat(2.27265548208155028766e-1));
+    qx = _mm256_add_pd(_mm256_mul_pd(qx, x2), splat(2.00000000000000000009e0));
     x = _mm256_div_pd(px, _mm256_sub_pd(qx, px));
-    x = _mm256_add_pd(_mm256_mul_pd(c(2.0), x), c(1.0));
+    x = _mm256_add_pd(_mm256_mul_pd(splat(2.0), x), splat(1.0));
     // pldexp(x, fx): 2^fx as (2^b)^3 2^(e - 3b), b = floor(e / 4), each
     // factor a normal double, so that no product underflows early.
-    const __m128i e = _mm256_cvtpd_epi32(_mm256_min_pd(c(2099.0), _mm256_max_pd(c(-2099.0), fx)));
+    const __m128i e = _mm256_cvtpd_epi32(_mm256_min_pd(splat(2099.0), _mm256_max_pd(splat(-2099.0), fx)));
     const __m128i b = _mm_srai_epi32(e, 2);
     const __m128i r = _mm_sub_epi32(_mm_sub_epi32(_mm_sub_epi32(e, b), b), b);
     const __m256d cb = pow2(b);
@@ -60,8 +61,8 @@ __attribute__((target("avx2"))) __m256d exp4(__m256d x0) {
 
 // Eigen's packet expression: 1 / (1 + pexp(pnegate(z))), pnegate flipping the sign bit.
 __attribute__((target("avx2"))) __m256d sigmoid4(__m256d z) {
-    const __m256d e = exp4(_mm256_xor_pd(z, c(-0.0)));
-    return _mm256_div_pd(c(1.0), _mm256_add_pd(c(1.0), e));
+    const __m256d e = exp4(_mm256_xor_pd(z, splat(-0.0)));
+    return _mm256_div_pd(splat(1.0), _mm256_add_pd(splat(1.0), e));
 }
 
 }  // namespace

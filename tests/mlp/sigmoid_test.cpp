@@ -40,7 +40,7 @@ TEST_CASE("mlp sigmoid: the AVX2 path gives Eigen's bits on every split and at e
     std::vector<double> pool = edge_values();
     for (int i = 0; i < 20000; ++i) pool.push_back(4.0 * rng.normal());
     for (int i = 0; i < 2000; ++i) pool.push_back(rng.uniform(-760.0, 760.0));
-    // Lengths 0..67 at an aligned and an unaligned start, over the whole pool.
+    // Lengths 0..12 and 23..67 (step 11) at an aligned and an unaligned start, over the whole pool.
     std::vector<double> eigen(80), avx(80);
     std::size_t checked = 0;
     for (std::size_t start = 0; start + 68 < pool.size(); start += 61)
