@@ -2,7 +2,7 @@
 #include "neighbour_cache.hpp"
 
 #include <algorithm>
-#include <cstring>
+#include <bit>
 
 namespace ebnn::nearest {
 namespace {
@@ -11,12 +11,18 @@ namespace {
 std::uint64_t key_of(ConstVectorRef x) {
     std::uint64_t h = 0xcbf29ce484222325ull;
     for (Index j = 0; j < x.size(); ++j) {
-        std::uint64_t bits;
-        std::memcpy(&bits, x.data() + j, sizeof bits);
-        h = (h ^ bits) * 0x100000001b3ull;
+        h = (h ^ std::bit_cast<std::uint64_t>(x[j])) * 0x100000001b3ull;
         h ^= h >> 29;
     }
     return h;
+}
+
+/// a and b hold the same d doubles, bit for bit (inline: a call to memcmp
+/// cost a tenth of replay's time for 4 values).
+bool same_bits(const double* a, const double* b, std::size_t d) {
+    for (std::size_t j = 0; j < d; ++j)
+        if (std::bit_cast<std::uint64_t>(a[j]) != std::bit_cast<std::uint64_t>(b[j])) return false;
+    return true;
 }
 
 }  // namespace
@@ -74,7 +80,7 @@ std::size_t NeighbourCache::find(std::uint64_t key, ConstVectorRef x) const {
         i = it->second;
     }
     const auto d = static_cast<std::size_t>(d_);
-    return std::memcmp(queries_.data() + i * d, x.data(), d * sizeof(double)) == 0 ? i : none;
+    return same_bits(queries_.data() + i * d, x.data(), d) ? i : none;
 }
 
 bool NeighbourCache::recall(std::uint64_t key, ConstVectorRef x, Index k, Neighbours& out, Index& seen,
