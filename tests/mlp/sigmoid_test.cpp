@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <ios>
 #include <limits>
 #include <vector>
 
@@ -50,11 +51,12 @@ TEST_CASE("mlp sigmoid: the AVX2 path gives Eigen's bits on every split and at e
                 std::copy_n(pool.begin() + static_cast<std::ptrdiff_t>(start), n, avx.begin() + static_cast<std::ptrdiff_t>(offset));
                 mlp::detail::sigmoid_eigen(eigen.data() + offset, n);
                 mlp::detail::sigmoid_avx2(avx.data() + offset, n);
-                if (!same_bits(eigen.data() + offset, avx.data() + offset, n)) {
-                    for (std::size_t i = 0; i < n; ++i)
-                        INFO("start " << start << " offset " << offset << " n " << n << " i " << i << " z "
-                                      << pool[start + i]);
-                    REQUIRE(same_bits(eigen.data() + offset, avx.data() + offset, n));
+                std::size_t i = 0;
+                while (i < n && same_bits(eigen.data() + offset + i, avx.data() + offset + i, 1)) ++i;
+                if (i < n) {
+                    INFO(std::hexfloat << "offset " << offset << ", length " << n << ", element " << i << ": z = " << pool[start + i]
+                                   << ", Eigen " << eigen[offset + i] << ", AVX2 " << avx[offset + i]);
+                    REQUIRE(i == n);
                 }
                 checked += n;
             }
