@@ -124,7 +124,6 @@ void NeighbourCache::remember(std::uint64_t key, ConstVectorRef x, const Neighbo
         dist2_[i * w + j] = found.dist2(static_cast<Index>(j));
         index_[i * w + j] = found.index(static_cast<Index>(j));
     }
-    e.key = key;
     e.seen = seen;
     if (e.used != epoch_) e.used = epoch_, ++asked_;
     max_seen_ = std::max(max_seen_, seen);

@@ -16,7 +16,6 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-
 TheoryConcepts concepts_of(const std::string& file) {
     const auto path = std::filesystem::path(EBNN_CUP_SOURCE_DIR) / file;
     return rule_concepts(std::make_shared<const HornTheory>(HornTheory::load(path, feature_list())), file);
