@@ -4,7 +4,8 @@
 //
 //   forward   predict_batch on the whole batch
 //   vjp       one vjp_batch(X, V, Out) call on the batch, random cotangents v_i
-//   jacobian  one jacobian(x_i, J_i) call per example (full output x input J)
+//   jacobian  one jacobian_batch(X, Out) call on the batch (every full
+//             output x input J_i, flattened, as a batched peer returns them)
 //   fit_minibatch  fit() with epochs = 1 on values + slopes (alpha_i =
 //             slope_weight), mini-batches of fit.batch_size, no validation
 //             split (so no early stopping)
@@ -79,13 +80,8 @@ Measurement run_cell(Approximator& model, const std::string& op, Index n, Rng& r
         return measure([&] { model.vjp_batch(X, V, G); }, n, budget);
     }
     if (op == "jacobian") {
-        Matrix Js(out * in, n);  // every J_i kept, as a batched peer returns them all
-        return measure([&] {
-            for (Index i = 0; i < n; ++i) {
-                Eigen::Map<Matrix> J(Js.col(i).data(), out, in);
-                model.jacobian(X.col(i), J);
-            }
-        }, n, budget);
+        Matrix Js(out * in, n);
+        return measure([&] { model.jacobian_batch(X, Js); }, n, budget);
     }
     // fit_minibatch, fit_fullbatch: the model was made with the batch size
     TrainingSet data;
@@ -104,7 +100,7 @@ std::string csv_header() {
 std::string method(const std::string& op, long fit_batch) {
     if (op == "forward") return "predict_batch";
     if (op == "vjp") return "vjp_batch";
-    if (op == "jacobian") return "jacobian per example";
+    if (op == "jacobian") return "jacobian_batch";
     return fmt::format("fit epochs=1 batch_size={}", fit_batch);
 }
 

@@ -97,15 +97,29 @@ MlpApproximator::MlpApproximator(const ApproximatorSpec& spec)
       split_rng_(derive_seed(spec.seed, "split")),
       shuffle_rng_(derive_seed(spec.seed, "shuffle")) {}
 
+namespace {
+
+// The batched methods work in chunks of columns: a pass's values stay
+// cache-resident, and a huge batch leaves no huge scratch buffer behind.
+constexpr Index kBatchChunk = 256;
+
+/// Columns c .. c + n - 1 of M.
+batch::In in_view(ConstMatrixRef M, Index c, Index n) {
+    return {M.data() + c * M.outerStride(), M.rows(), n, M.outerStride()};
+}
+batch::Out out_view(MatrixRef M, Index c, Index n) {
+    return {M.data() + c * M.outerStride(), M.rows(), n, M.outerStride()};
+}
+
+}  // namespace
+
 void MlpApproximator::predict_batch(ConstMatrixRef X, MatrixRef Y) const {
     if (X.rows() != input_dim() || Y.rows() != output_dim() || Y.cols() != X.cols())
         throw DimensionError("mlp: predict_batch expects " + std::to_string(input_dim()) +
                              " x n inputs and " + std::to_string(output_dim()) + " x n outputs");
-    // In chunks, so a huge batch does not leave a huge scratch buffer behind.
-    constexpr Index kChunk = 256;
-    double* scratch = thread_scratch(folded_.forward_scratch(std::min(kChunk, X.cols())));
-    for (Index c = 0; c < X.cols(); c += kChunk) {
-        const Index n = std::min(kChunk, X.cols() - c);
+    double* scratch = thread_scratch(folded_.forward_scratch(std::min(kBatchChunk, X.cols())));
+    for (Index c = 0; c < X.cols(); c += kBatchChunk) {
+        const Index n = std::min(kBatchChunk, X.cols() - c);
         folded_.forward(X.middleCols(c, n), Y.middleCols(c, n), scratch);
     }
 }
@@ -132,12 +146,23 @@ void MlpApproximator::vjp_batch(ConstMatrixRef X, ConstMatrixRef V, MatrixRef Ou
         V.cols() != X.cols() || Out.cols() != X.cols())
         throw DimensionError("mlp: vjp_batch expects " + std::to_string(input_dim()) + " x n inputs and outputs and " +
                              std::to_string(output_dim()) + " x n cotangents");
-    // Chunks keep the activations cache-resident and the scratch bounded.
-    constexpr Index kChunk = 256;
-    double* scratch = thread_scratch(folded_.vjp_batch_scratch(std::min(kChunk, X.cols())));
-    for (Index c = 0; c < X.cols(); c += kChunk) {
-        const Index n = std::min(kChunk, X.cols() - c);
-        folded_.vjp_batch(X.middleCols(c, n), V.middleCols(c, n), Out.middleCols(c, n), scratch);
+    const batch::Net net = folded_.batch_net();
+    double* scratch = thread_scratch(batch::scratch_doubles(net, std::min(kBatchChunk, X.cols())));
+    for (Index c = 0; c < X.cols(); c += kBatchChunk) {
+        const Index n = std::min(kBatchChunk, X.cols() - c);
+        batch::vjp(net, in_view(X, c, n), in_view(V, c, n), out_view(Out, c, n), scratch);
+    }
+}
+
+void MlpApproximator::jacobian_batch(ConstMatrixRef X, MatrixRef Out) const {
+    if (X.rows() != input_dim() || Out.rows() != output_dim() * input_dim() || Out.cols() != X.cols())
+        throw DimensionError("mlp: jacobian_batch expects " + std::to_string(input_dim()) + " x n inputs and " +
+                             std::to_string(output_dim() * input_dim()) + " x n outputs");
+    const batch::Net net = folded_.batch_net();
+    double* scratch = thread_scratch(batch::scratch_doubles(net, std::min(kBatchChunk, X.cols())));
+    for (Index c = 0; c < X.cols(); c += kBatchChunk) {
+        const Index n = std::min(kBatchChunk, X.cols() - c);
+        batch::jacobian(net, in_view(X, c, n), out_view(Out, c, n), scratch);
     }
 }
 

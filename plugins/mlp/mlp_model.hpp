@@ -38,10 +38,14 @@ public:
     void vjp(ConstVectorRef x, ConstVectorRef v, VectorRef out) const override;
     void predict_and_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef y,
                          VectorRef out) const override;
-    /// One matrix pass per chunk of columns: agrees with vjp up to rounding.
+    /// The batched derivatives are matrix passes per chunk of columns, with
+    /// AVX2 and FMA where the CPU has them (batch_passes.hpp): they agree
+    /// with vjp and jacobian up to rounding.
     void vjp_batch(ConstMatrixRef X, ConstMatrixRef V, MatrixRef Out) const override;
     bool vjp_batch_exact() const override { return false; }
     void jacobian(ConstVectorRef x, MatrixRef J) const override;
+    void jacobian_batch(ConstMatrixRef X, MatrixRef Out) const override;
+    bool jacobian_batch_exact() const override { return false; }
 
     bool supports_slopes() const override { return true; }
     FitReport fit(const TrainingSet& data) override;

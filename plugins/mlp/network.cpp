@@ -118,47 +118,6 @@ void Network::forward_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef y, Vecto
     }
 }
 
-void Network::vjp_batch(ConstMatrixRef X, ConstMatrixRef V, MatrixRef Out, double* scratch) const {
-    const Index n = X.cols();
-    const int L = num_layers();
-    // Layer l's activations A_{l+1} (sizes[l+1] x n) back to back, then two
-    // max_width x n buffers for the backward pass.
-    // A linear output layer's values are not needed: its act' is 1.
-    const int forward_layers = output_ == Activation::linear ? L - 1 : L;
-    double* acts = scratch;
-    Index offset = 0;
-    for (int l = 0; l < forward_layers; ++l) {
-        MapM A(acts + offset, sizes_[l + 1], n);
-        if (l == 0)
-            A.noalias() = weight(0) * X;
-        else
-            A.noalias() = weight(l) * Eigen::Map<const Matrix>(acts + offset - sizes_[l] * n, sizes_[l], n);
-        A.colwise() += bias(l);
-        activate(activation(l), A);
-        if (l + 1 < L) offset += sizes_[l + 1] * n;
-    }
-    // offset: where the last layer's activations start (or would).
-    double* buf[2] = {scratch + activations_size_ * n, scratch + (activations_size_ + max_width_) * n};
-    MapM(buf[0], output_dim(), n) = V;
-    int cur = 0;
-    for (int l = L - 1; l >= 0; --l) {
-        MapM G(buf[cur], sizes_[l + 1], n);
-        if (l < forward_layers)
-            scale_by_derivative(activation(l), Eigen::Map<const Matrix>(acts + offset, sizes_[l + 1], n), G);
-        if (l == 0) {
-            Out.noalias() = weight(0).transpose() * G;
-        } else {
-            MapM next(buf[1 - cur], sizes_[l], n);
-            if (sizes_[l + 1] == 1)  // one unit (a Q net's output): an outer product, not a GEMM of depth 1
-                next.noalias() = weight(l).row(0).transpose() * G.row(0);
-            else
-                next.noalias() = weight(l).transpose() * G;
-            cur = 1 - cur;
-            offset -= sizes_[l] * n;
-        }
-    }
-}
-
 void Network::jacobian(ConstVectorRef x, MatrixRef J, double* scratch) const {
     const int L = num_layers();
     double* acts = scratch;

@@ -8,16 +8,15 @@
 // Const methods take caller-provided scratch memory: they never allocate and
 // are safe to call from several threads on one network.
 #include <algorithm>
-#include <cstdint>
 #include <string>
 #include <vector>
 
+#include "activation_kind.hpp"
+#include "batch_passes.hpp"
 #include "ebnn/random.hpp"
 #include "ebnn/types.hpp"
 
 namespace ebnn::mlp {
-
-enum class Activation : std::uint8_t { linear = 0, sigmoid = 1, tanh = 2 };
 
 /// "linear" | "sigmoid" | "tanh"; throws ConfigError otherwise.
 Activation parse_activation(const std::string& name);
@@ -60,13 +59,19 @@ public:
         return {flat + offsets_[l] + sizes_[l + 1] * sizes_[l], sizes_[l + 1]};
     }
 
+    /// This network as the batched passes (batch_passes.hpp) take it; valid
+    /// while the network is alive and its layout unchanged.
+    batch::Net batch_net() const {
+        return {num_layers(), sizes_.data(), offsets_.data(), params_.data(), hidden_, output_, max_width_,
+                activations_size_};
+    }
+
     /// Weights and biases uniform in +-scale/sqrt(fan_in).
     void initialize(Rng& rng, double scale);
 
     /// Doubles of scratch each method below needs.
     Index forward_scratch(Index n) const { return 2 * max_width_ * n; }
     Index vjp_scratch() const { return activations_size_ + 2 * max_width_; }
-    Index vjp_batch_scratch(Index n) const { return (activations_size_ + 2 * max_width_) * n; }
     Index jacobian_scratch() const {
         return activations_size_ + max_width_ + 2 * max_width_ * std::max(input_dim(), output_dim());
     }
@@ -76,11 +81,6 @@ public:
     /// y = f(x) (if y is non-empty) and out = J(x)^T v: one forward, one backward pass.
     void forward_vjp(ConstVectorRef x, ConstVectorRef v, VectorRef y, VectorRef out,
                      double* scratch) const;
-    /// Out.col(i) = J(X.col(i))^T V.col(i) for every column: one forward and
-    /// one backward pass over the whole batch, as matrix products (their sums
-    /// run in another order than forward_vjp's, so columns agree with it up
-    /// to rounding).
-    void vjp_batch(ConstMatrixRef X, ConstMatrixRef V, MatrixRef Out, double* scratch) const;
     /// J (output x input): forward-mode tangents or one backward pass per
     /// output, whichever propagates the narrower matrix.
     void jacobian(ConstVectorRef x, MatrixRef J, double* scratch) const;

@@ -141,3 +141,18 @@ TEST_CASE("select_outputs is a chain stage: the chosen outputs, and the VJP of t
     CHECK_THROWS_AS(ebnn::select_outputs(f, {1, 1}), ebnn::DimensionError);
     CHECK_THROWS_AS(ebnn::select_outputs(nullptr, {0}), ebnn::DimensionError);
 }
+
+TEST_CASE("the default jacobian_batch is jacobian column by column, bit for bit") {
+    ebnn::Rng rng(17);
+    auto chain = ebnn::sequence({sine(rng, 4, 3), sine(rng, 2, 4)});
+    REQUIRE(chain->jacobian_batch_exact());
+    const Matrix X = random_matrix(rng, 3, 6);
+    const Matrix Out = chain->jacobian_many(X);
+    REQUIRE(Out.rows() == 2 * 3);
+    REQUIRE(Out.cols() == 6);
+    for (ebnn::Index j = 0; j < X.cols(); ++j) {
+        const Matrix J = chain->jacobian_at(Vector(X.col(j)));
+        CHECK(Out.col(j) == Eigen::Map<const Vector>(J.data(), J.size()));
+    }
+    CHECK_THROWS_AS(chain->jacobian_many(X.topRows(2)), ebnn::DimensionError);
+}

@@ -121,8 +121,11 @@ TEST_CASE("mlp: vjp_batch matches finite differences and, up to rounding, the pe
                         }
                     }
                     // Matrix products sum in another order than the matrix-vector
-                    // products of vjp: a few ulps of the largest component.
-                    CHECK(worst <= 32 * std::numeric_limits<double>::epsilon());  // measured: 7.7
+                    // products of vjp, with fused multiply-adds where the CPU has
+                    // them: some ulps of the largest component.
+                    const double ulps = worst / std::numeric_limits<double>::epsilon();
+                    CAPTURE(ulps);
+                    CHECK(ulps <= 256);  // measured: 158 (4-8-1, tanh, AVX2 with FMA)
                 }
 }
 

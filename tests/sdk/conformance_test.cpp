@@ -45,6 +45,8 @@ TEST_CASE("each broken contract fails its own check", "[sdk]") {
         {"jacobian", "jacobian vs finite differences"},
         {"batch", "predict_batch vs predict_one"},
         {"batch_stride", "predict_batch vs predict_one"},
+        {"vjp_batch_inexact", "batched derivatives vs per example"},
+        {"jacobian_batch", "batched derivatives vs per example"},
         {"predict_and_vjp", "predict_and_vjp vs parts"},
         {"nondeterministic", "fit determinism"},
         {"no_fit", "value fit"},
@@ -68,7 +70,9 @@ TEST_CASE("each broken contract fails its own check", "[sdk]") {
         CHECK(report.at("metadata").passed);
         CHECK(report.at("construction").passed);
         // The new checks' defects break nothing else.
-        if (defect == "vjp_allocates" || defect == "refit_state" || defect == "vjp_race") CHECK(report.failures() == 1);
+        if (defect == "vjp_allocates" || defect == "refit_state" || defect == "vjp_race" ||
+            defect == "vjp_batch_inexact" || defect == "jacobian_batch")
+            CHECK(report.failures() == 1);
     }
 }
 

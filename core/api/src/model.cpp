@@ -39,6 +39,15 @@ void DifferentiableModel::jacobian(ConstVectorRef x, MatrixRef J) const {
     }
 }
 
+void DifferentiableModel::jacobian_batch(ConstMatrixRef X, MatrixRef Out) const {
+    const Index out = output_dim(), in = input_dim();
+    for (Index i = 0; i < X.cols(); ++i) {
+        // Out.col(i) as the out x in matrix it flattens (Out's columns are contiguous).
+        Eigen::Map<Matrix> J(Out.col(i).data(), out, in);
+        jacobian(X.col(i), J);
+    }
+}
+
 Vector DifferentiableModel::predict(ConstVectorRef x) const {
     check_input(x);
     Vector y(output_dim());
@@ -81,6 +90,15 @@ Matrix DifferentiableModel::jacobian_at(ConstVectorRef x) const {
     Matrix J(output_dim(), input_dim());
     jacobian(x, J);
     return J;
+}
+
+Matrix DifferentiableModel::jacobian_many(ConstMatrixRef X) const {
+    if (X.rows() != input_dim())
+        throw DimensionError("jacobian_many expects inputs with " + std::to_string(input_dim()) + " rows, got " +
+                             std::to_string(X.rows()));
+    Matrix Out(output_dim() * input_dim(), X.cols());
+    jacobian_batch(X, Out);
+    return Out;
 }
 
 }  // namespace ebnn

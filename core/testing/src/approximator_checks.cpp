@@ -157,6 +157,34 @@ std::string check_predict_batch_vs_predict_one(const Approximator& model, const 
                        sci(options.consistency_tolerance));
 }
 
+std::string check_batched_derivatives(const Approximator& model, const Problem& problem,
+                                      const ConformanceOptions& options) {
+    const Index in = problem.in, out = problem.out, n = problem.probes.cols();
+    Matrix G(in, n), Js(out * in, n), J(out, in);
+    model.vjp_batch(problem.probes, problem.cotangents, G);
+    model.jacobian_batch(problem.probes, Js);
+    Vector g(in);
+    double worst_vjp = 0.0, worst_jacobian = 0.0;
+    for (Index p = 0; p < n; ++p) {
+        model.vjp(problem.probes.col(p), problem.cotangents.col(p), g);
+        model.jacobian(problem.probes.col(p), J);
+        const Eigen::Map<const Vector> flat(J.data(), J.size());
+        require(!model.vjp_batch_exact() || G.col(p) == g,
+                fmt::format("vjp_batch_exact() is true but column {} differs from vjp", p));
+        require(!model.jacobian_batch_exact() || Js.col(p) == flat,
+                fmt::format("jacobian_batch_exact() is true but column {} differs from jacobian", p));
+        worst_vjp = std::max(worst_vjp, relative_error(G.col(p), g));
+        worst_jacobian = std::max(worst_jacobian, relative_error(Js.col(p), flat));
+    }
+    require(worst_vjp <= options.consistency_tolerance && worst_jacobian <= options.consistency_tolerance,
+            fmt::format("vjp_batch vs vjp: max error {}, jacobian_batch vs jacobian: {}", sci(worst_vjp),
+                        sci(worst_jacobian)));
+    auto kind = [](bool exact) { return exact ? "bitwise" : "up to rounding"; };
+    return fmt::format("vjp_batch {} (max error {}), jacobian_batch {} (max error {}), tol {}",
+                       kind(model.vjp_batch_exact()), sci(worst_vjp), kind(model.jacobian_batch_exact()),
+                       sci(worst_jacobian), sci(options.consistency_tolerance));
+}
+
 std::string check_nan_refused(const ModelFactory& factory, const Problem& problem) {
     auto fresh = factory.make(factory.spec().seed);
     TrainingSet bad = problem.train;

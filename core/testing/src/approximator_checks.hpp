@@ -25,6 +25,10 @@ std::string check_predict_and_vjp_vs_parts(const Approximator& model, const Prob
                                            const ConformanceOptions& options);
 std::string check_predict_batch_vs_predict_one(const Approximator& model, const Problem& problem,
                                                const ConformanceOptions& options);
+/// vjp_batch and jacobian_batch against vjp and jacobian: bitwise where the
+/// model says its batch is exact, else to the consistency tolerance.
+std::string check_batched_derivatives(const Approximator& model, const Problem& problem,
+                                      const ConformanceOptions& options);
 
 // The const methods under load (approximator_const_checks.cpp).
 std::string check_no_allocation(const Approximator& model, const Problem& problem);

@@ -27,6 +27,8 @@ const std::vector<NamedCheck<F>>& approximator_checks() {
          [](F& f) { return check_predict_and_vjp_vs_parts(f.reference(), f.problem(), f.options()); }},
         {"predict_batch vs predict_one",
          [](F& f) { return check_predict_batch_vs_predict_one(f.reference(), f.problem(), f.options()); }},
+        {"batched derivatives vs per example",
+         [](F& f) { return check_batched_derivatives(f.reference(), f.problem(), f.options()); }},
         {"no allocation in const methods", [](F& f) { return check_no_allocation(f.reference(), f.problem()); }},
         {"slope fit", [](F& f) { return check_slope_fit(f.reference(), f.factory(), f.problem(), f.options()); }},
         {"save/load round trip",

@@ -81,6 +81,15 @@ public:
         vjp(x, v, out);
         if (defect_ == "predict_and_vjp") y.array() += 1e-3;
     }
+    void vjp_batch(ConstMatrixRef X, ConstMatrixRef V, MatrixRef Out) const override {
+        DifferentiableModel::vjp_batch(X, V, Out);
+        if (defect_ == "vjp_batch_inexact") Out *= 1.0 + 1e-15;  // rounding-sized, yet vjp_batch_exact() says bitwise
+    }
+    void jacobian_batch(ConstMatrixRef X, MatrixRef Out) const override {
+        DifferentiableModel::jacobian_batch(X, Out);
+        if (defect_ == "jacobian_batch")
+            for (Index c = 0; c < Out.cols(); ++c) Out.col(c).array() += 1e-6 * static_cast<double>(c);
+    }
 
     bool supports_slopes() const override { return true; }
 

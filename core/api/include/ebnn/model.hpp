@@ -6,7 +6,7 @@
 //  * outputs are written into caller-sized buffers (no hidden allocation on
 //    the hot path);
 //  * vjp(x, v) = v^T * J(x), where J(x) is the output_dim x input_dim Jacobian;
-//  * the batched methods (predict_batch, vjp_batch) take one example per
+//  * the batched methods (predict_batch, vjp_batch, jacobian_batch) take one example per
 //    column and, like the others, neither allocate per call nor keep state:
 //    scratch memory is the caller's buffers or grow-only per-thread memory.
 #include "ebnn/export.hpp"
@@ -47,6 +47,17 @@ public:
     /// J (output_dim x input_dim). Default: one VJP per output row.
     virtual void jacobian(ConstVectorRef x, MatrixRef J) const;
 
+    /// Out.col(i) (output_dim * input_dim) = J(X.col(i)) flattened
+    /// column-major, the layout of TrainingSet::slopes, for X (input_dim x
+    /// n); Out must not alias X. Default: jacobian column by column. An
+    /// override that batches the passes says whether it keeps the bits, as
+    /// for vjp_batch.
+    virtual void jacobian_batch(ConstMatrixRef X, MatrixRef Out) const;
+
+    /// True when jacobian_batch gives, column by column, bit for bit what
+    /// jacobian gives (the default loop).
+    virtual bool jacobian_batch_exact() const { return true; }
+
     /// y = f(x). Default: a batch of one.
     virtual void predict_one(ConstVectorRef x, VectorRef y) const;
 
@@ -58,6 +69,7 @@ public:
     Vector vjp_at(ConstVectorRef x, ConstVectorRef v) const;
     Matrix vjp_many(ConstMatrixRef X, ConstMatrixRef V) const;
     Matrix jacobian_at(ConstVectorRef x) const;
+    Matrix jacobian_many(ConstMatrixRef X) const;
 
 protected:
     /// Throws DimensionError when x or v do not fit this model.

@@ -25,8 +25,9 @@
 namespace ebnn {
 
 // Raised whenever a plugin-facing class changes its layout or vtable (3: the
-// model interface gained vjp_batch and vjp_batch_exact).
-inline constexpr std::uint32_t kPluginApiVersion = 3;
+// model interface gained vjp_batch and vjp_batch_exact; 4: jacobian_batch and
+// jacobian_batch_exact).
+inline constexpr std::uint32_t kPluginApiVersion = 4;
 
 enum class PluginKind : std::uint32_t { approximator = 1, environment = 2 };
 
