@@ -38,7 +38,7 @@ TEST_CASE("mlp: const methods and gradient steps do not allocate") {
     Matrix X(6, 16), Y(3, 16), J(3, 6), J2(3, 6);
     for (Index j = 0; j < X.cols(); ++j) X.col(j) = random_vector(rng, 6, 0.0, 6.0);
     Vector y(3), g(6);
-    Matrix V(3, 16), G(6, 16);
+    Matrix V(3, 16), G(6, 16), Js(18, 16);
     V.setConstant(0.5);
     auto hot_path = [&] {
         model->predict_batch(X, Y);
@@ -47,6 +47,7 @@ TEST_CASE("mlp: const methods and gradient steps do not allocate") {
         model->vjp(x, v, g);
         model->predict_and_vjp(x, v, y, g);
         model->jacobian(x, J);
+        model->jacobian_batch(X, Js);
     };
     hot_path();  // grows this thread's scratch once
     const long start = allocations();
