@@ -6,7 +6,7 @@
 //  * outputs are written into caller-sized buffers (no hidden allocation on
 //    the hot path);
 //  * vjp(x, v) = v^T * J(x), where J(x) is the output_dim x input_dim Jacobian;
-//  * the batched methods (predict_batch, vjp_batch, jacobian_batch) take one example per
+//  * the batched methods (predict_batch, vjp_batch) take one example per
 //    column and, like the others, neither allocate per call nor keep state:
 //    scratch memory is the caller's buffers or grow-only per-thread memory.
 #include "ebnn/export.hpp"
@@ -49,9 +49,9 @@ public:
 
     /// Out.col(i) (output_dim * input_dim) = J(X.col(i)) flattened
     /// column-major, the layout of TrainingSet::slopes, for X (input_dim x
-    /// n); Out must not alias X. Default: jacobian column by column. An
-    /// override that batches the passes says whether it keeps the bits, as
-    /// for vjp_batch.
+    /// n); Out must not alias X. Default: jacobian column by column (for
+    /// tests and tools, like jacobian's default). An override that batches
+    /// the passes says whether it keeps the bits, as for vjp_batch.
     virtual void jacobian_batch(ConstMatrixRef X, MatrixRef Out) const;
 
     /// True when jacobian_batch gives, column by column, bit for bit what
