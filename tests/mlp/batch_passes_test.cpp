@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "batch_passes.hpp"
@@ -92,15 +93,46 @@ TEST_CASE("mlp: jacobian_batch checks its shapes") {
     CHECK_THROWS_AS(model->jacobian_many(X.topRows(2)), ebnn::DimensionError);
 }
 
+namespace {
+
+using ebnn::mlp::Activation;
+using ebnn::mlp::Network;
+namespace batch = ebnn::mlp::batch;
+
+Network random_network(const Arch& arch, Activation hidden, Activation output, ebnn::Rng& rng) {
+    std::vector<Index> sizes{arch.in};
+    sizes.insert(sizes.end(), arch.hidden.begin(), arch.hidden.end());
+    sizes.push_back(arch.out);
+    Network net(sizes, hidden, output);
+    net.initialize(rng, 2.0);
+    return net;
+}
+
+/// The per-example passes: VJPs (in x n) and flattened Jacobians (out * in x n).
+std::pair<Matrix, Matrix> per_example(const Network& net, const Matrix& X, const Matrix& V) {
+    const Index in = net.input_dim(), out = net.output_dim(), n = X.cols();
+    Matrix G(in, n), Js(out * in, n), J(out, in);
+    Vector g(in);
+    std::vector<double> scratch(static_cast<std::size_t>(std::max(net.vjp_scratch(), net.jacobian_scratch())));
+    Eigen::Map<Vector> no_value(nullptr, 0);
+    for (Index j = 0; j < n; ++j) {
+        net.forward_vjp(X.col(j), V.col(j), no_value, g, scratch.data());
+        G.col(j) = g;
+        net.jacobian(X.col(j), J, scratch.data());
+        Js.col(j) = Eigen::Map<const Vector>(J.data(), J.size());
+    }
+    return {G, Js};
+}
+
+struct Copy {
+    const char* name;
+    void (*vjp)(const batch::Net&, batch::In, batch::In, batch::Out, double*);
+    void (*jacobian)(const batch::Net&, batch::In, batch::Out, double*);
+};
+
+}  // namespace
+
 TEST_CASE("mlp: both copies of the batched passes agree with the per-example passes") {
-    using ebnn::mlp::Activation;
-    using ebnn::mlp::Network;
-    namespace batch = ebnn::mlp::batch;
-    struct Copy {
-        const char* name;
-        void (*vjp)(const batch::Net&, batch::In, batch::In, batch::Out, double*);
-        void (*jacobian)(const batch::Net&, batch::In, batch::Out, double*);
-    };
     std::vector<Copy> copies = {{"baseline", batch::baseline::vjp, batch::baseline::jacobian}};
     if (batch::avx2::available()) copies.push_back({"avx2", batch::avx2::vjp, batch::avx2::jacobian});
     INFO("dispatch runs " << batch::target());
@@ -111,40 +143,27 @@ TEST_CASE("mlp: both copies of the batched passes agree with the per-example pas
                 for (const Activation output : {Activation::linear, Activation::sigmoid}) {
                     CAPTURE(copy.name, arch.in, arch.out, arch.hidden.size(), static_cast<int>(hidden),
                             static_cast<int>(output));
-                    std::vector<Index> sizes{arch.in};
-                    sizes.insert(sizes.end(), arch.hidden.begin(), arch.hidden.end());
-                    sizes.push_back(arch.out);
-                    Network net(sizes, hidden, output);
                     ebnn::Rng rng(23);
-                    net.initialize(rng, 2.0);
+                    const Network net = random_network(arch, hidden, output, rng);
                     const Matrix X = random_matrix(rng, arch.in, n, -2.0, 2.0);
                     const Matrix V = random_matrix(rng, arch.out, n, -1.0, 1.0);
-                    // In the middle of wider matrices: the passes must honour the strides.
-                    Matrix G = Matrix::Constant(arch.in + 2, n, 7.0), Js = Matrix::Constant(arch.out * arch.in + 3, n, 7.0);
+                    // Into the middle of taller matrices: the passes must honour
+                    // the strides and write nothing outside.
+                    const Index flat = arch.out * arch.in;
+                    Matrix G = Matrix::Constant(arch.in + 2, n, 7.0), Js = Matrix::Constant(flat + 3, n, 7.0);
                     std::vector<double> scratch(static_cast<std::size_t>(batch::scratch_doubles(net.batch_net(), n)));
                     const batch::In x{X.data(), arch.in, n, X.outerStride()};
                     copy.vjp(net.batch_net(), x, {V.data(), arch.out, n, V.outerStride()},
                              {G.data() + 1, arch.in, n, G.outerStride()}, scratch.data());
-                    copy.jacobian(net.batch_net(), x, {Js.data() + 2, arch.out * arch.in, n, Js.outerStride()},
-                                  scratch.data());
+                    copy.jacobian(net.batch_net(), x, {Js.data() + 2, flat, n, Js.outerStride()}, scratch.data());
                     CHECK((G.topRows(1).array() == 7.0).all());
                     CHECK((G.bottomRows(1).array() == 7.0).all());
                     CHECK((Js.topRows(2).array() == 7.0).all());
                     CHECK((Js.bottomRows(1).array() == 7.0).all());
 
-                    Matrix g_ref(arch.in, n), J_ref(arch.out * arch.in, n);
-                    std::vector<double> one(static_cast<std::size_t>(std::max(net.vjp_scratch(), net.jacobian_scratch())));
-                    Vector g(arch.in);
-                    Matrix J(arch.out, arch.in);
-                    Eigen::Map<Vector> no_value(nullptr, 0);
-                    for (Index j = 0; j < n; ++j) {
-                        net.forward_vjp(X.col(j), V.col(j), no_value, g, one.data());
-                        g_ref.col(j) = g;
-                        net.jacobian(X.col(j), J, one.data());
-                        J_ref.col(j) = Eigen::Map<const Vector>(J.data(), J.size());
-                    }
+                    const auto [g_ref, J_ref] = per_example(net, X, V);
                     const double vjp_ulps = worst_column_error(G.middleRows(1, arch.in), g_ref) / kEps;
-                    const double jacobian_ulps = worst_column_error(Js.middleRows(2, arch.out * arch.in), J_ref) / kEps;
+                    const double jacobian_ulps = worst_column_error(Js.middleRows(2, flat), J_ref) / kEps;
                     CAPTURE(vjp_ulps, jacobian_ulps);
                     CHECK(vjp_ulps <= 256);
                     CHECK(jacobian_ulps <= 256);
