@@ -26,6 +26,8 @@ Activation activation(const Net& net, int l) { return l + 1 == net.layers ? net.
 CStrided view(In m) { return {m.data, m.rows, m.cols, Eigen::OuterStride<>(m.stride)}; }
 Strided view(Out m) { return {m.data, m.rows, m.cols, Eigen::OuterStride<>(m.stride)}; }
 
+// The activations and act' of activation.hpp, which this file may not
+// include (through network.hpp it names the plugin's Eigen types).
 void activate(Activation f, MapM z) {
     switch (f) {
         case Activation::sigmoid: z.array() = 1.0 / (1.0 + (-z.array()).exp()); break;
