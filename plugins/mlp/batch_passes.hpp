@@ -59,10 +59,10 @@ void vjp(const Net& net, In X, In V, Out out, double* scratch);
 void jacobian(const Net& net, In X, Out out, double* scratch);
 }  // namespace baseline
 namespace avx2 {
-/// False where the build has no AVX2 copy (not x86-64, or the whole plugin
-/// is built for AVX) or the CPU lacks AVX2 or FMA. Call the two passes only
-/// where it is true (without a copy they throw; without the CPU's support
-/// they would stop at the first AVX2 instruction).
+/// False where the build has no AVX2 copy (not x86-64, or a compiler
+/// without -mavx2 -mfma) or the CPU lacks AVX2 or FMA. Call the two passes
+/// only where it is true (without a copy they throw; without the CPU's
+/// support they would stop at the first AVX2 instruction).
 bool available();
 void vjp(const Net& net, In X, In V, Out out, double* scratch);
 void jacobian(const Net& net, In X, Out out, double* scratch);
