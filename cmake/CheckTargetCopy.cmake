@@ -5,7 +5,10 @@
 # say) would be merged with the baseline's by the linker, which may keep
 # the AVX2 code for every caller. Data (UBSan's typeinfo of function types,
 # say) holds no instructions and may be shared.
-#   cmake -DNM=nm -DOBJECTS="a.o|b.o" -DPICK=batch_passes_avx2 -DOWN="ebnn_mlp_avx2_Eigen|_ZN4ebnn3mlp5batch4avx2" -P CheckTargetCopy.cmake
+# Code that runs when the plugin is loaded, on any CPU, must not be there
+# either: C++ static initialisers (_GLOBAL__sub_I_...) fail it too.
+#   cmake -DNM=nm -DOBJECTS="a.o|b.o" -DPICK=batch_passes_avx2
+#         -DOWN="ebnn_mlp_avx2_Eigen|_ZN4ebnn3mlp5batch4avx2" -P CheckTargetCopy.cmake
 string(REPLACE "|" ";" objects "${OBJECTS}")
 list(FILTER objects INCLUDE REGEX "${PICK}")
 list(LENGTH objects found)
@@ -32,6 +35,13 @@ endforeach()
 if(foreign)
   list(JOIN foreign "\n  " shown)
   message(FATAL_ERROR "${objects} defines code another object may define too:\n  ${shown}")
+endif()
+execute_process(COMMAND "${NM}" --defined-only "${objects}" OUTPUT_VARIABLE all_symbols RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${NM} failed on ${objects}")
+endif()
+if(all_symbols MATCHES "_GLOBAL__(sub_)?I_")
+  message(FATAL_ERROR "${objects} has static initialisers, which run at load time on any CPU")
 endif()
 if(checked EQUAL 0)
   message(FATAL_ERROR "${NM} listed no external code in ${objects}")

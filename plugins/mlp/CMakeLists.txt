@@ -20,11 +20,15 @@ include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag("-mavx2 -mfma" EBNN_CXX_HAS_AVX2_FMA)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$" AND EBNN_CXX_HAS_AVX2_FMA)
   target_sources(ebnn_mlp_objects PRIVATE batch_passes_avx2.cpp)
-  # No precompiled header (sanitizer builds have one): it would bring Eigen
-  # in before the renaming, and was built for the baseline.
+  # Optimised in every build type: at -O0 std::min and std::max are
+  # emitted, not inlined, and would be shared. No precompiled header
+  # (sanitizer builds have one): it would bring Eigen in before the renaming.
+  # Never in a unity batch: the renaming would reach the other files.
   set_source_files_properties(batch_passes_avx2.cpp PROPERTIES
-    COMPILE_OPTIONS "-mavx2;-mfma;-fno-exceptions"
-    SKIP_PRECOMPILE_HEADERS ON)
+    COMPILE_OPTIONS "-mavx2;-mfma;-fno-exceptions;$<$<NOT:$<CONFIG:Release,RelWithDebInfo,MinSizeRel>>:-O2>"
+    SKIP_PRECOMPILE_HEADERS ON
+    SKIP_UNITY_BUILD_INCLUSION ON)
+  set_source_files_properties(batch_passes_baseline.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   set_source_files_properties(batch_passes.cpp PROPERTIES COMPILE_DEFINITIONS EBNN_MLP_AVX2_COPY=1)
   set(EBNN_MLP_AVX2_COPY ON CACHE INTERNAL "the mlp plugin has an AVX2 copy of its batched passes")
 else()

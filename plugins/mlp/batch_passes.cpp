@@ -21,6 +21,7 @@ void avx2::jacobian(const Net&, In, Out, double*) {
 }
 #endif
 
+// The third max_width x n buffer is jacobian's (vjp leaves it unused).
 std::ptrdiff_t scratch_doubles(const Net& net, std::ptrdiff_t n) {
     return (net.activations_size + 3 * net.max_width) * n;
 }

@@ -116,29 +116,29 @@ void vjp(const Net& net, In X, In V, Out out, double* scratch) {
 
 void jacobian(const Net& net, In X, Out out, double* scratch) {
     const Scratch s(net, X.cols, scratch);
-    const Index in = net.sizes[0], outs = net.sizes[net.layers];
+    const Index in = net.sizes[0], outputs = net.sizes[net.layers];
     const int kept = forward(s, X);
-    if (outs < in) {
+    if (outputs < in) {
         // Row k of every J_i: the backward pass of the unit cotangent e_k.
-        // Its entries sit every outs-th row of out, so a wider net's pass
+        // Its entries sit every outputs-th row of out, so a wider net's pass
         // goes through buf[2] (a product into strided rows would allocate).
-        for (Index k = 0; k < outs; ++k) {
-            MapM G(s.buf[0], outs, s.n);
+        for (Index k = 0; k < outputs; ++k) {
+            MapM G(s.buf[0], outputs, s.n);
             G.setZero();
             G.row(k).setOnes();
-            if (outs == 1) {
+            if (outputs == 1) {
                 backward(s, kept, view(out));
                 continue;
             }
             MapM row(s.buf[2], in, s.n);
             backward(s, kept, row);
             for (Index i = 0; i < s.n; ++i)
-                for (Index j = 0; j < in; ++j) out.data[i * out.stride + j * outs + k] = row(j, i);
+                for (Index j = 0; j < in; ++j) out.data[i * out.stride + j * outputs + k] = row(j, i);
         }
         return;
     }
     // Column j of every J_i: the tangent of input j pushed forward, which
-    // fills rows j * outs .. (j + 1) * outs - 1 of out.
+    // fills rows j * outputs .. (j + 1) * outputs - 1 of out.
     for (Index j = 0; j < in; ++j) {
         int cur = 0;
         for (int l = 0; l < net.layers; ++l) {
@@ -150,7 +150,7 @@ void jacobian(const Net& net, In X, Out out, double* scratch) {
                 if (l < kept) scale_by_derivative(activation(net, l), s.values(l), T);
             };
             if (l + 1 == net.layers) {
-                step(Strided(out.data + j * outs, outs, s.n, Eigen::OuterStride<>(out.stride)));
+                step(Strided(out.data + j * outputs, outputs, s.n, Eigen::OuterStride<>(out.stride)));
             } else {
                 step(MapM(s.buf[1 - cur], net.sizes[l + 1], s.n));
                 cur = 1 - cur;

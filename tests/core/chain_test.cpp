@@ -155,4 +155,7 @@ TEST_CASE("the default jacobian_batch is jacobian column by column, bit for bit"
         CHECK(Out.col(j) == Eigen::Map<const Vector>(J.data(), J.size()));
     }
     CHECK_THROWS_AS(chain->jacobian_many(X.topRows(2)), ebnn::DimensionError);
+    Matrix too_short(5, 6), too_narrow(6, 5);
+    CHECK_THROWS_AS(chain->jacobian_batch(X, too_short), ebnn::DimensionError);
+    CHECK_THROWS_AS(chain->jacobian_batch(X, too_narrow), ebnn::DimensionError);
 }

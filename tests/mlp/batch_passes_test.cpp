@@ -19,7 +19,7 @@ using namespace mlp_test;
 
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr double kPassEps = std::numeric_limits<double>::epsilon();
 
 /// max_j |A.col(j) - B.col(j)| / max |B.col(j)|: the batched columns' error
 /// in units of each reference column's largest entry.
@@ -32,27 +32,29 @@ double worst_column_error(const Matrix& A, const Matrix& B) {
     return worst;
 }
 
-Matrix random_matrix(ebnn::Rng& rng, Index rows, Index cols, double lo, double hi) {
+Matrix random_inputs(ebnn::Rng& rng, Index rows, Index cols, double lo, double hi) {
     Matrix M(rows, cols);
     for (Index j = 0; j < cols; ++j) M.col(j) = random_vector(rng, rows, lo, hi);
     return M;
 }
 
-struct Arch {
+struct PassArch {
     Index in, out;
     std::vector<Index> hidden;
 };
 
-// One output, fewer outputs than inputs, more, as many, deeper, no hidden layer.
-const std::vector<Arch> kArchs = {{4, 1, {8}}, {46, 1, {8}}, {9, 3, {7}}, {4, 5, {10}},
-                                  {3, 3, {6, 4}}, {2, 4, {}}, {46, 47, {15}}};
+// One output, fewer outputs than inputs, more, as many; two hidden layers and
+// none, in each mode of jacobian (reverse: fewer outputs than inputs).
+const std::vector<PassArch> kPassArchs = {{4, 1, {8}},    {46, 1, {8}},    {9, 3, {7}}, {4, 5, {10}},
+                                          {3, 3, {6, 4}}, {6, 2, {5, 4}}, {2, 4, {}},  {5, 2, {}},
+                                          {46, 47, {15}}};
 
 }  // namespace
 
 TEST_CASE("mlp: jacobian_batch matches finite differences and, up to rounding, the per-example jacobian") {
     // Batch sizes around the plugin's chunk of 256 columns, and an empty batch.
     for (const Index n : {Index{0}, Index{1}, Index{7}, Index{300}})
-        for (const auto& arch : kArchs)
+        for (const auto& arch : kPassArchs)
             for (const char* hidden : {"sigmoid", "tanh"})
                 for (const char* output : {"linear", "sigmoid"}) {
                     CAPTURE(n, arch.in, arch.out, arch.hidden.size(), hidden, output);
@@ -63,7 +65,7 @@ TEST_CASE("mlp: jacobian_batch matches finite differences and, up to rounding, t
                     model->fit(offset_data(arch.in, arch.out, 12, 3));  // scaling on
                     CHECK_FALSE(model->jacobian_batch_exact());
                     ebnn::Rng rng(19);
-                    const Matrix X = random_matrix(rng, arch.in, n, 0.0, 6.0);
+                    const Matrix X = random_inputs(rng, arch.in, n, 0.0, 6.0);
                     const Matrix Out = model->jacobian_many(X);
                     REQUIRE(Out.rows() == arch.out * arch.in);
                     REQUIRE(Out.cols() == n);
@@ -78,10 +80,10 @@ TEST_CASE("mlp: jacobian_batch matches finite differences and, up to rounding, t
                         }
                     }
                     // Matrix products sum in another order, with fused multiply-adds
-                    // where the CPU has them: some ulps of the largest entry (measured: 67).
-                    const double ulps = worst_column_error(Out, reference) / kEps;
-                    CAPTURE(ulps);
-                    CHECK(ulps <= 256);
+                    // where the CPU has them: some ulps of the largest entry.
+                    const double ulps = worst_column_error(Out, reference) / kPassEps;
+                    CAPTURE(ulps, ebnn::mlp::batch::target());
+                    CHECK(ulps <= batched_bound_ulps());
                 }
 }
 
@@ -99,7 +101,7 @@ using ebnn::mlp::Activation;
 using ebnn::mlp::Network;
 namespace batch = ebnn::mlp::batch;
 
-Network random_network(const Arch& arch, Activation hidden, Activation output, ebnn::Rng& rng) {
+Network random_network(const PassArch& arch, Activation hidden, Activation output, ebnn::Rng& rng) {
     std::vector<Index> sizes{arch.in};
     sizes.insert(sizes.end(), arch.hidden.begin(), arch.hidden.end());
     sizes.push_back(arch.out);
@@ -126,6 +128,7 @@ std::pair<Matrix, Matrix> per_example(const Network& net, const Matrix& X, const
 
 struct Copy {
     const char* name;
+    double bound_ulps;  ///< of a column's largest entry
     void (*vjp)(const batch::Net&, batch::In, batch::In, batch::Out, double*);
     void (*jacobian)(const batch::Net&, batch::In, batch::Out, double*);
 };
@@ -133,20 +136,20 @@ struct Copy {
 }  // namespace
 
 TEST_CASE("mlp: both copies of the batched passes agree with the per-example passes") {
-    std::vector<Copy> copies = {{"baseline", batch::baseline::vjp, batch::baseline::jacobian}};
-    if (batch::avx2::available()) copies.push_back({"avx2", batch::avx2::vjp, batch::avx2::jacobian});
+    std::vector<Copy> copies = {{"baseline", kBaselineUlps, batch::baseline::vjp, batch::baseline::jacobian}};
+    if (batch::avx2::available()) copies.push_back({"avx2", kAvx2Ulps, batch::avx2::vjp, batch::avx2::jacobian});
     INFO("dispatch runs " << batch::target());
     const Index n = 37;
     for (const auto& copy : copies)
-        for (const auto& arch : kArchs)
+        for (const auto& arch : kPassArchs)
             for (const Activation hidden : {Activation::sigmoid, Activation::tanh})
                 for (const Activation output : {Activation::linear, Activation::sigmoid}) {
                     CAPTURE(copy.name, arch.in, arch.out, arch.hidden.size(), static_cast<int>(hidden),
                             static_cast<int>(output));
                     ebnn::Rng rng(23);
                     const Network net = random_network(arch, hidden, output, rng);
-                    const Matrix X = random_matrix(rng, arch.in, n, -2.0, 2.0);
-                    const Matrix V = random_matrix(rng, arch.out, n, -1.0, 1.0);
+                    const Matrix X = random_inputs(rng, arch.in, n, -2.0, 2.0);
+                    const Matrix V = random_inputs(rng, arch.out, n, -1.0, 1.0);
                     // Into the middle of taller matrices: the passes must honour
                     // the strides and write nothing outside.
                     const Index flat = arch.out * arch.in;
@@ -162,10 +165,12 @@ TEST_CASE("mlp: both copies of the batched passes agree with the per-example pas
                     CHECK((Js.bottomRows(1).array() == 7.0).all());
 
                     const auto [g_ref, J_ref] = per_example(net, X, V);
-                    const double vjp_ulps = worst_column_error(G.middleRows(1, arch.in), g_ref) / kEps;
-                    const double jacobian_ulps = worst_column_error(Js.middleRows(2, flat), J_ref) / kEps;
+                    const double vjp_ulps = worst_column_error(G.middleRows(1, arch.in), g_ref) / kPassEps;
+                    const double jacobian_ulps = worst_column_error(Js.middleRows(2, flat), J_ref) / kPassEps;
                     CAPTURE(vjp_ulps, jacobian_ulps);
-                    CHECK(vjp_ulps <= 256);
-                    CHECK(jacobian_ulps <= 256);
+                    // Fused multiply-adds round otherwise than the per-example passes do.
+                    const double bound = copy.bound_ulps;
+                    CHECK(vjp_ulps <= bound);
+                    CHECK(jacobian_ulps <= bound);
                 }
 }

@@ -124,8 +124,8 @@ TEST_CASE("mlp: vjp_batch matches finite differences and, up to rounding, the pe
                     // products of vjp, with fused multiply-adds where the CPU has
                     // them: some ulps of the largest component.
                     const double ulps = worst / std::numeric_limits<double>::epsilon();
-                    CAPTURE(ulps);
-                    CHECK(ulps <= 256);  // measured: 158 (4-8-1, tanh, AVX2 with FMA)
+                    CAPTURE(ulps, ebnn::mlp::batch::target());
+                    CHECK(ulps <= batched_bound_ulps());
                 }
 }
 

@@ -3,9 +3,11 @@
 // and small seeded data sets.
 #include <cmath>
 #include <memory>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "batch_passes.hpp"
 #include "ebnn/random.hpp"
 #include "ebnn/registry.hpp"
 #include "ebnn/training_set.hpp"
@@ -48,6 +50,18 @@ inline ebnn::TrainingSet offset_data(Index in, Index out, Index n, std::uint64_t
             d.targets(k, j) = 0.5 + 0.4 * std::sin(d.inputs.col(j).sum() + static_cast<double>(k));
     }
     return d;
+}
+
+/// Bounds on the batched passes' error (vjp_batch, jacobian_batch) against the
+/// per-example ones, in ulps of a column's largest entry: the baseline copy
+/// sums in another order (measured: at most 6.7), the AVX2 one also fuses
+/// multiply-adds (at most 158, a 4-8-1 tanh net's vjp_batch). A wrong entry
+/// is off by some 10^15.
+inline constexpr double kBaselineUlps = 32, kAvx2Ulps = 512;
+
+/// The bound for the copy this CPU runs.
+inline double batched_bound_ulps() {
+    return std::string(ebnn::mlp::batch::target()) == "baseline" ? kBaselineUlps : kAvx2Ulps;
 }
 
 /// A seeded random vector in [lo, hi).

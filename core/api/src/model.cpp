@@ -41,6 +41,12 @@ void DifferentiableModel::jacobian(ConstVectorRef x, MatrixRef J) const {
 
 void DifferentiableModel::jacobian_batch(ConstMatrixRef X, MatrixRef Out) const {
     const Index out = output_dim(), in = input_dim();
+    // Each column is mapped as a matrix, which no size check of Eigen's covers.
+    if (X.rows() != in || Out.rows() != out * in || Out.cols() != X.cols())
+        throw DimensionError("jacobian_batch expects " + std::to_string(in) + " x n inputs and " +
+                             std::to_string(out * in) + " x n outputs, got " + std::to_string(X.rows()) + " x " +
+                             std::to_string(X.cols()) + " and " + std::to_string(Out.rows()) + " x " +
+                             std::to_string(Out.cols()));
     for (Index i = 0; i < X.cols(); ++i) {
         // Out.col(i) as the out x in matrix it flattens (Out's columns are contiguous).
         Eigen::Map<Matrix> J(Out.col(i).data(), out, in);

@@ -90,6 +90,8 @@ public:
         if (defect_ == "jacobian_batch")
             for (Index c = 0; c < Out.cols(); ++c) Out.col(c).array() += 1e-6 * static_cast<double>(c);
     }
+    // Claims only rounding: the check must then find the error by its size.
+    bool jacobian_batch_exact() const override { return defect_ != "jacobian_batch"; }
 
     bool supports_slopes() const override { return true; }
 
