@@ -3,7 +3,6 @@
 // and small seeded data sets.
 #include <cmath>
 #include <memory>
-#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -60,9 +59,7 @@ inline ebnn::TrainingSet offset_data(Index in, Index out, Index n, std::uint64_t
 inline constexpr double kBaselineUlps = 32, kAvx2Ulps = 512;
 
 /// The bound for the copy this CPU runs.
-inline double batched_bound_ulps() {
-    return std::string(ebnn::mlp::batch::target()) == "baseline" ? kBaselineUlps : kAvx2Ulps;
-}
+inline double batched_bound_ulps() { return ebnn::mlp::batch::avx2::available() ? kAvx2Ulps : kBaselineUlps; }
 
 /// A seeded random vector in [lo, hi).
 inline Vector random_vector(ebnn::Rng& rng, Index n, double lo, double hi) {
